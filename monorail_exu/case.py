@@ -1,0 +1,246 @@
+"""Case files (``format: monorail-case/1``): what is simulated, how, and what is recorded.
+
+Sections: ``vehicle`` and ``overrides`` / ``scale`` (the model), ``track`` and
+``wheels`` (the excitation), ``run`` (speeds and record lengths), ``solver`` (how it
+is integrated) and ``output`` (what is written). Every key, its unit and its default
+is listed in the README; unknown keys are refused with a did-you-mean suggestion.
+"""
+from __future__ import annotations
+
+import copy
+from pathlib import Path
+from typing import Annotated, Any, Literal, Union
+
+import yaml
+from pydantic import Field, PrivateAttr, field_validator
+
+from .errors import CaseError
+from .schema import Strict, read_yaml, set_dotted, validate_model
+from .vehicle import Vehicle, load_vehicle
+
+CASE_FORMAT = "monorail-case/1"
+Positive = Annotated[float, Field(gt=0)]
+NonNegative = Annotated[float, Field(ge=0)]
+
+
+class TrackSection(Strict):
+    """Track irregularity of the six beam surfaces (FRA spectra, band-limited)."""
+
+    track_class: int = Field(6, ge=1, le=6, alias="class", description="FRA track class 1-6")
+    wavelength_band_m: tuple[Positive, Positive] = Field((0.5, 10.0), description="shortest, longest wavelength, m")
+    scale: NonNegative = Field(1.0, description="amplitude factor on the spectrum (0: smooth beam)")
+    seed: int = Field(1, description="random seed of the profiles")
+    vertical: bool = Field(True, description="vertical profile of the running surfaces")
+    cross_level: bool = Field(False, description="left-right height difference from its spectrum")
+    alignment: bool = Field(True, description="lateral beam shift on the guide surfaces")
+    width_variation: bool = Field(False, description="beam width variation on the guide surfaces")
+    profile_csv: str | None = Field(None, description="measured vertical profile (position_m, elevation_m)")
+    start_position_m: float = Field(0.0, description="track position of the car centre at t = 0, m")
+
+    @field_validator("wavelength_band_m")
+    @classmethod
+    def _band(cls, v):
+        if v[0] >= v[1]:
+            raise ValueError("wavelength_band_m must be [shortest, longest] with shortest < longest")
+        return v
+
+
+class WheelDefect(Strict):
+    """One harmonic of wheel out-of-round on a group of driving tyres."""
+
+    tyres: Union[str, list[str]] = Field("all", description="all, bogie_front, bogie_rear, axle_<bogie>_<1|2>, or tyre names")
+    order: Annotated[int, Field(ge=1)] = Field(1, description="harmonic order n (1 eccentricity, >= 2 polygon)")
+    amplitude_mm: NonNegative = Field(description="radius deviation amplitude e_n, mm")
+    phase: Union[Literal["in_phase", "random"], float] = Field("in_phase", description="angular phase at start, rad, or in_phase / random")
+
+
+class WheelsSection(Strict):
+    """Wheel out-of-round, by either of the two methods of the study."""
+
+    method: Literal["equivalent_irregularity", "radius_deviation"] = "equivalent_irregularity"
+    seed: int = Field(0, description="seed of random phases")
+    out_of_round: list[WheelDefect] = Field(default_factory=list)
+
+
+class RunSection(Strict):
+    speeds_kmh: Annotated[list[Positive], Field(min_length=1)] = Field(description="constant running speeds, km/h")
+    duration_s: Positive = Field(30.0, description="recorded length per speed, s")
+    sample_rate_hz: Annotated[float, Field(ge=100)] = Field(200.0, description="output sampling rate, Hz")
+    run_in_s: NonNegative = Field(6.0, description="simulated before recording starts, s")
+
+
+class SolverSection(Strict):
+    step_s: Positive = Field(0.002, description="time step of generalized-alpha, s")
+    spectral_radius: Annotated[float, Field(ge=0.0, le=1.0)] = Field(0.9, description="rho_infinity of generalized-alpha")
+    newton: Literal["modified", "full"] = "modified"
+
+
+class OutputSection(Strict):
+    plots: bool = Field(True, description="write spectrum plots")
+    forces: bool = Field(True, description="write tyre forces and air-spring deflections")
+
+
+class CaseModel(Strict):
+    format: Literal["monorail-case/1"]
+    name: str | None = None
+    description: str = ""
+    vehicle: str = "chongqing-l2"
+    overrides: dict[str, Any] = Field(default_factory=dict)
+    scale: dict[str, float] = Field(default_factory=dict)
+    track: TrackSection = Field(default_factory=TrackSection)
+    wheels: WheelsSection = Field(default_factory=WheelsSection)
+    run: RunSection
+    solver: SolverSection = Field(default_factory=SolverSection)
+    output: OutputSection = Field(default_factory=OutputSection)
+
+
+class Case:
+    """A validated case with its resolved vehicle.
+
+    Build it with :func:`load_case` or :meth:`Case.from_dict`; derive variants with
+    :meth:`with_overrides`.
+    """
+
+    def __init__(self, data: dict, source: str = "<case>", folder: Path | None = None):
+        self.source = source
+        self.folder = folder or Path.cwd()
+        self._raw = copy.deepcopy(data)
+        self.model: CaseModel = validate_model(CaseModel, data, source)
+        self.vehicle: Vehicle = load_vehicle(self.model.vehicle, self.model.overrides, self.model.scale,
+                                             relative_to=self.folder, source=source)
+        self._check_consistency()
+
+    @classmethod
+    def from_dict(cls, data: dict, source: str = "<case>", folder: Path | None = None) -> "Case":
+        return cls(data, source, folder)
+
+    # sections ------------------------------------------------------------------------
+    @property
+    def name(self) -> str:
+        return self.model.name or Path(self.source).stem
+
+    @property
+    def track(self) -> TrackSection:
+        return self.model.track
+
+    @property
+    def wheels(self) -> WheelsSection:
+        return self.model.wheels
+
+    @property
+    def run(self) -> RunSection:
+        return self.model.run
+
+    @property
+    def solver(self) -> SolverSection:
+        return self.model.solver
+
+    @property
+    def output(self) -> OutputSection:
+        return self.model.output
+
+    def _check_consistency(self) -> None:
+        problems = []
+        src = self.source
+        lo, hi = self.vehicle.speed_range_kmh
+        for i, v in enumerate(self.run.speeds_kmh):
+            if not lo <= v <= hi:
+                problems.append(f"{src}: run.speeds_kmh[{i}]: {v:g} km/h is outside the vehicle's range {lo:g}-{hi:g} km/h")
+        if self.solver.step_s > 1.0 / self.run.sample_rate_hz:
+            problems.append(f"{src}: solver.step_s: {self.solver.step_s:g} s is longer than the sample period "
+                            f"{1.0 / self.run.sample_rate_hz:g} s of run.sample_rate_hz")
+        if self.solver.step_s > 0.01:
+            problems.append(f"{src}: solver.step_s: {self.solver.step_s:g} s is too long (at most 0.01 s)")
+        if self.track.profile_csv is not None and not self.profile_path.exists():
+            problems.append(f"{src}: track.profile_csv: file '{self.track.profile_csv}' not found")
+        tyre_names = {"all", "bogie_front", "bogie_rear", "axle_front_1", "axle_front_2", "axle_rear_1", "axle_rear_2"}
+        from .layout import tyre_layout
+        tyre_names |= {t.name for t in tyre_layout(self.vehicle) if t.kind == "driving"}
+        for i, d in enumerate(self.wheels.out_of_round):
+            for t in [d.tyres] if isinstance(d.tyres, str) else d.tyres:
+                if t not in tyre_names:
+                    import difflib
+                    hint = difflib.get_close_matches(t, sorted(tyre_names), n=1)
+                    problems.append(f"{src}: wheels.out_of_round[{i}].tyres: unknown tyre group '{t}'"
+                                    + (f" (did you mean '{hint[0]}'?)" if hint else ""))
+        if problems:
+            raise CaseError("\n".join(problems))
+
+    @property
+    def profile_path(self) -> Path | None:
+        if self.track.profile_csv is None:
+            return None
+        p = Path(self.track.profile_csv)
+        return p if p.is_absolute() else self.folder / p
+
+    # variants --------------------------------------------------------------------------
+    def with_overrides(self, changes: dict[str, Any]) -> "Case":
+        """A new case with dotted keys replaced.
+
+        ``{"run.speeds_kmh": [60], "scale.car_body.mass": 1.5,
+        "overrides.air_spring.vertical_stiffness": 4.5e5}``: keys under ``scale.`` and
+        ``overrides.`` name vehicle parameters (dotted, as in the vehicle file).
+        """
+        data = copy.deepcopy(self._raw)
+        for key, value in changes.items():
+            head, _, rest = key.partition(".")
+            if head in ("scale", "overrides") and rest:
+                data.setdefault(head, {})
+                if not isinstance(data[head], dict):
+                    raise CaseError(f"{self.source}: {head}: expected a mapping")
+                data[head][rest] = value
+            else:
+                set_dotted(data, key, value, self.source, "(--set)", create=True)
+        return Case(data, self.source, self.folder)
+
+    def to_dict(self) -> dict:
+        """The case as given (no defaults filled in)."""
+        return copy.deepcopy(self._raw)
+
+    def resolved(self) -> dict:
+        """Every key with its default filled in, and the resolved vehicle."""
+        out = self.model.model_dump(by_alias=True, mode="json")
+        out["name"] = self.name
+        out["resolved_vehicle"] = self.vehicle.model_dump(mode="json")
+        return out
+
+    def __repr__(self) -> str:
+        return f"Case({self.name!r}, vehicle={self.vehicle.name!r}, speeds_kmh={self.run.speeds_kmh})"
+
+
+def parse_set(items: list[str]) -> dict[str, Any]:
+    """``KEY=VALUE`` strings of the command line to a dict (values parsed as YAML)."""
+    out = {}
+    for item in items or []:
+        key, sep, value = item.partition("=")
+        if not sep or not key:
+            raise CaseError(f"--set {item}: expected KEY=VALUE, e.g. run.speeds_kmh=[60]")
+        try:
+            out[key.strip()] = yaml.safe_load(value)
+        except yaml.YAMLError:
+            raise CaseError(f"--set {item}: value is not valid YAML") from None
+    return out
+
+
+def load_case(path: str | Path, changes: dict[str, Any] | None = None) -> Case:
+    """Read, validate and resolve a case file.
+
+    Parameters
+    ----------
+    path : str or Path
+        The YAML case file (``format: monorail-case/1``).
+    changes : dict, optional
+        Dotted-key changes applied before validation (see :meth:`Case.with_overrides`).
+
+    Raises
+    ------
+    CaseError
+        One line per problem, naming the file and the key path.
+    """
+    path = Path(path)
+    data = read_yaml(path)
+    fmt = data.get("format")
+    if fmt != CASE_FORMAT:
+        raise CaseError(f"{path}: format: expected '{CASE_FORMAT}' (got {fmt!r})")
+    case = Case(data, str(path), path.parent)
+    return case.with_overrides(changes) if changes else case

@@ -1,0 +1,97 @@
+"""Inputs under every tyre: beam surface irregularity and wheel out-of-round.
+
+The vehicle runs at constant speed in a frame moving with it, so tyre i at
+longitudinal position a_i sees its surface at track position x0 + v t + a_i. All
+inputs are tabulated once on the time grid of the integrator before the run; the
+solver's per-step work is then a table look-up.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .wheels import Harmonic, harmonic_sum
+
+
+def ramp(t: np.ndarray, duration: float) -> tuple[np.ndarray, np.ndarray]:
+    """Raised-cosine fade-in from 0 to 1 over ``duration`` s, and its time derivative."""
+    if duration <= 0:
+        return np.ones_like(t), np.zeros_like(t)
+    tau = np.clip(t / duration, 0.0, 1.0)
+    w = 0.5 * (1.0 - np.cos(np.pi * tau))
+    wd = np.where((t > 0) & (t < duration), 0.5 * np.pi / duration * np.sin(np.pi * tau), 0.0)
+    return w, wd
+
+
+@dataclass
+class TyreInputs:
+    """Tabulated surface displacement along each tyre's outward normal.
+
+    Attributes
+    ----------
+    time : ndarray, shape (n_t,)
+        s, uniform with step ``step``.
+    u, ud : ndarray, shape (n_t, n_tyres)
+        Displacement (m) and its rate (m/s).
+    """
+
+    time: np.ndarray
+    step: float
+    u: np.ndarray
+    ud: np.ndarray
+
+    def at(self, t: float) -> tuple[np.ndarray, np.ndarray]:
+        """Inputs at time t (exact on the grid, linear between grid points)."""
+        s = t / self.step
+        i = int(round(s))
+        last = len(self.time) - 1
+        if abs(s - i) < 1e-6:
+            i = min(max(i, 0), last)
+            return self.u[i], self.ud[i]
+        i0 = min(max(int(np.floor(s)), 0), last - 1)
+        w = min(max(s - i0, 0.0), 1.0)
+        return (1 - w) * self.u[i0] + w * self.u[i0 + 1], (1 - w) * self.ud[i0] + w * self.ud[i0 + 1]
+
+
+def tabulate_inputs(tyres, speed: float, time: np.ndarray, step: float, surfaces=None,
+                    x_start: float = 0.0, ramp_s: float = 0.0,
+                    harmonics: list[Harmonic] = (), equivalent_irregularity: bool = True) -> TyreInputs:
+    """Surface inputs of every tyre on the time grid.
+
+    Parameters
+    ----------
+    tyres : list of TyreSpec
+    speed : float
+        m/s.
+    surfaces : TrackSurfaces or None
+        Beam surfaces (None: smooth beam).
+    x_start : float
+        Track position of the car centre at t = 0, m.
+    ramp_s : float
+        Fade-in of all inputs, s (the run starts in static equilibrium).
+    harmonics : list of Harmonic
+        Wheel out-of-round; added here as an equivalent irregularity (method 1) if
+        ``equivalent_irregularity``, else applied as a radius deviation by the model.
+    """
+    n = len(tyres)
+    u = np.zeros((len(time), n))
+    ud = np.zeros((len(time), n))
+    w, wd = ramp(time, ramp_s)
+    if surfaces is not None:
+        for i, t in enumerate(tyres):
+            x = x_start + speed * time + t.contact[0]
+            z, slope = surfaces.displacement(t.surface, x)
+            u[:, i] = w * z
+            ud[:, i] = wd * z + w * speed * slope
+    if equivalent_irregularity and harmonics:
+        driving = [t for t in tyres if t.spin_index >= 0]
+        r_roll = np.array([t.rolling_radius for t in driving])
+        # distance travelled over the rolling radius: the angle the wheel turned
+        angle = (speed * time)[:, None] / r_roll[None, :]
+        dR, dRt = harmonic_sum(list(harmonics), len(driving), angle)
+        for j, t in enumerate(driving):
+            col = tyres.index(t)
+            u[:, col] += w * dR[:, j]
+            ud[:, col] += wd * dR[:, j] + w * dRt[:, j] * speed / r_roll[j]
+    return TyreInputs(time, step, u, ud)

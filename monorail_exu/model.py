@@ -1,0 +1,237 @@
+"""The monorail vehicle as an Exudyn multibody system (Exudyn lives only here).
+
+Bodies: the car body and two bogie frames, rigid with 6 degrees of freedom each
+(Tait-Bryan nodes; the vehicle stays near its reference pose in a frame that moves
+with it at the running speed). Per bogie: two air springs and a traction link
+(Cartesian spring-dampers between the bodies, preloaded to carry the car body) and
+the tyres, all of them in one :class:`~monorail_exu.tyres.RollingTyreSet` element.
+
+How the tyres are integrated: their linearization about static equilibrium (radial
+spring and damper, slip damping C/v, steering terms) is a constant stiffness and
+damping matrix of an ``ObjectGenericODE2`` that the implicit generalized-alpha
+solver treats exactly; a pre-step function sets that object's force vector to the
+preload, the tabulated surface inputs at the end of the step and the nonlinear
+remainder (lift-off, Fiala saturation, radius deviation) of the exact contact law.
+In the linear regime the scheme is exact; beyond it the remainder lags by one step.
+This keeps Python to one vectorized call per step.
+"""
+from __future__ import annotations
+
+import logging
+from dataclasses import dataclass, field
+
+import numpy as np
+
+import exudyn as exu
+from exudyn.itemInterface import (LoadMassProportional, MarkerBodyMass, MarkerBodyPosition,
+                                  NodeGenericODE2, NodeRigidBodyRxyz, ObjectConnectorCartesianSpringDamper,
+                                  ObjectGenericODE2, ObjectGround, ObjectRigidBody, SensorBody, SensorObject)
+
+from .excitation import TyreInputs, ramp
+from .layout import (air_spring_points, bogie_cogs, carbody_cog, sensor_body, traction_link_points,
+                     tyre_layout)
+from .tyres import RollingTyreSet
+from .vehicle import Vehicle
+from .wheels import Harmonic, harmonic_sum
+
+log = logging.getLogger(__name__)
+
+
+@dataclass
+class Model:
+    """A built, assembled Exudyn model of one vehicle at one speed.
+
+    Attributes
+    ----------
+    mbs : exudyn.MainSystem
+    vehicle : Vehicle
+    speed : float
+        m/s.
+    tyres : RollingTyreSet
+    sensors : dict
+        Sensor name (``carbody_front``...) -> Exudyn sensor index (acceleration).
+    spring_sensors : dict
+        Air spring name -> sensor index of its relative displacement.
+    """
+
+    system_container: object
+    mbs: object
+    vehicle: Vehicle
+    speed: float
+    tyres: RollingTyreSet
+    tyre_object: int
+    tyre_coordinates: np.ndarray
+    K_lin: np.ndarray
+    C_lin: np.ndarray
+    inputs: TyreInputs
+    sensors: dict
+    spring_sensors: dict
+    body_nodes: dict
+    harmonics: list = field(default_factory=list)
+    radius_deviation: bool = False
+    ramp_s: float = 0.0
+    normal_force: np.ndarray | None = None
+    deflection: np.ndarray | None = None
+    last_time: float = 0.0
+
+    @property
+    def step(self) -> float:
+        return self.inputs.step
+
+    @property
+    def rolling_circumference(self) -> np.ndarray:
+        """2 pi times each driving tyre's loaded radius under its actual load, m."""
+        return 2 * np.pi * self.tyres.r_roll[self.tyres.has_spin]
+
+
+def _rigid_body(mbs, mass, inertia, position):
+    node = mbs.AddNode(NodeRigidBodyRxyz(referenceCoordinates=[*position, 0.0, 0.0, 0.0]))
+    body = mbs.AddObject(ObjectRigidBody(mass=mass, inertia=[*inertia, 0.0, 0.0, 0.0], nodeNumber=node))
+    return node, body
+
+
+def _spring(mbs, body0, pos0, body1, pos1, point, stiffness, damping, offset=(0.0, 0.0, 0.0)):
+    """Cartesian spring-damper between two body points that coincide at ``point``."""
+    m0 = mbs.AddMarker(MarkerBodyPosition(bodyNumber=body0, localPosition=list(point - pos0)))
+    m1 = mbs.AddMarker(MarkerBodyPosition(bodyNumber=body1, localPosition=list(point - pos1)))
+    return mbs.AddObject(ObjectConnectorCartesianSpringDamper(
+        markerNumbers=[m0, m1], stiffness=list(stiffness), damping=list(damping), offset=list(offset)))
+
+
+def build_model(vehicle: Vehicle, speed_kmh: float, inputs: TyreInputs, harmonics: list[Harmonic] = (),
+                radius_deviation: bool = False, ramp_s: float = 0.0, record_forces: bool = True) -> Model:
+    """Build and assemble the vehicle at one speed, in static equilibrium.
+
+    Parameters
+    ----------
+    vehicle : Vehicle
+    speed_kmh : float
+        Constant running speed, km/h.
+    inputs : TyreInputs
+        Tabulated surface inputs (see :func:`~monorail_exu.excitation.tabulate_inputs`).
+    harmonics : list of Harmonic
+        Wheel out-of-round applied as a radius deviation when ``radius_deviation``
+        (method 2; method 1 is already part of ``inputs``).
+    ramp_s : float
+        Fade-in of the radius deviation, s (the same as the inputs').
+    """
+    speed = speed_kmh / 3.6
+    g = vehicle.gravity
+    SC = exu.SystemContainer()
+    mbs = SC.AddSystem()
+
+    c_pos = carbody_cog(vehicle)
+    cb = vehicle.car_body
+    nC, oC = _rigid_body(mbs, cb.mass, cb.inertia, c_pos)
+    b_pos = bogie_cogs(vehicle)
+    bogie_nodes, bogie_bodies = [], []
+    for p in b_pos:
+        n, o = _rigid_body(mbs, vehicle.bogie.mass, vehicle.bogie.inertia, p)
+        bogie_nodes.append(n)
+        bogie_bodies.append(o)
+    for body in [oC, *bogie_bodies]:
+        mbs.AddLoad(LoadMassProportional(markerNumber=mbs.AddMarker(MarkerBodyMass(bodyNumber=body)),
+                                         loadVector=[0.0, 0.0, -g]))
+
+    a = vehicle.air_spring
+    spring_load = cb.mass * g / (vehicle.bogie.count * a.per_bogie)
+    spring_sensors = {}
+    for i, (b, point) in enumerate(air_spring_points(vehicle)):
+        obj = _spring(mbs, bogie_bodies[b], b_pos[b], oC, c_pos, point,
+                      (a.longitudinal_stiffness, a.lateral_stiffness, a.vertical_stiffness),
+                      (a.longitudinal_damping, a.lateral_damping, a.vertical_damping),
+                      offset=(0.0, 0.0, spring_load / a.vertical_stiffness))
+        side = "left" if point[1] > 0 else "right"
+        name = f"air_spring_{('front', 'rear')[b]}_{side}"
+        spring_sensors[name] = mbs.AddSensor(SensorObject(
+            objectNumber=obj, outputVariableType=exu.OutputVariableType.Displacement,
+            storeInternal=True, writeToFile=False))
+    t = vehicle.traction_link
+    for b, point in traction_link_points(vehicle):
+        _spring(mbs, bogie_bodies[b], b_pos[b], oC, c_pos, point,
+                (t.longitudinal_stiffness, 0.0, 0.0), (t.longitudinal_damping, 0.0, 0.0))
+
+    # very soft restraint of the car's mean longitudinal position (far below 0.1 Hz)
+    w_r = 2 * np.pi * vehicle.mean_position_restraint_hz
+    ground = mbs.AddObject(ObjectGround(referencePosition=[0.0, 0.0, 0.0]))
+    _spring(mbs, ground, np.zeros(3), oC, c_pos, c_pos, (vehicle.total_mass * w_r**2, 0.0, 0.0), (0.0, 0.0, 0.0))
+
+    specs = tyre_layout(vehicle)
+    tyres = RollingTyreSet(specs, n_bogies=len(b_pos), cog=b_pos, speed=speed)
+    nS = mbs.AddNode(NodeGenericODE2(referenceCoordinates=[0.0] * tyres.n_spin,
+                                     initialCoordinates=[0.0] * tyres.n_spin,
+                                     initialCoordinates_t=[0.0] * tyres.n_spin,
+                                     numberOfODE2Coordinates=tyres.n_spin))
+    K_lin, C_lin = tyres.linearization()
+    M = np.zeros((tyres.n_q, tyres.n_q))
+    K_restraint = np.zeros_like(M)
+    spin = slice(6 * len(b_pos), tyres.n_q)
+    J = vehicle.driving_tyre.spin_inertia
+    M[spin, spin] = np.eye(tyres.n_spin) * J
+    K_restraint[spin, spin] = np.eye(tyres.n_spin) * J * w_r**2
+    zero = np.zeros(tyres.n_q)
+    f0 = tyres.forces(zero, zero, np.zeros(tyres.n), np.zeros(tyres.n))
+    oT = mbs.AddObject(ObjectGenericODE2(nodeNumbers=[*bogie_nodes, nS], massMatrix=M,
+                                         stiffnessMatrix=K_lin + K_restraint, dampingMatrix=C_lin,
+                                         forceVector=list(f0)))
+
+    sensors = {}
+    for name, position in vehicle.sensors.items():
+        body, b = sensor_body(name)
+        obj, ref = (oC, c_pos) if body == "carbody" else (bogie_bodies[b], b_pos[b])
+        sensors[name] = mbs.AddSensor(SensorBody(
+            bodyNumber=obj, localPosition=list(np.asarray(position) - ref),
+            outputVariableType=exu.OutputVariableType.Acceleration, storeInternal=True, writeToFile=False))
+
+    mbs.Assemble()
+    ltg = np.array(mbs.systemData.GetObjectLTGODE2(oT), dtype=int)
+    model = Model(SC, mbs, vehicle, speed, tyres, oT, ltg, K_lin, C_lin, inputs, sensors, spring_sensors,
+                  {"carbody": nC, "bogies": bogie_nodes, "spin": nS}, list(harmonics), radius_deviation, ramp_s)
+    if record_forces:
+        model.normal_force = np.zeros((len(inputs.time), tyres.n))
+        model.deflection = np.zeros((len(inputs.time), tyres.n))
+    mbs.SetPreStepUserFunction(_make_pre_step(model))
+    return model
+
+
+def _make_pre_step(model: Model):
+    """The once-per-step update of the tyre element's force vector."""
+    mbs, tyres, obj = model.mbs, model.tyres, model.tyre_object
+    ltg, K, C, inputs = model.tyre_coordinates, model.K_lin, model.C_lin, model.inputs
+    sd = mbs.systemData
+    set_parameter = mbs.SetObjectParameter
+    n_t = len(inputs.time)
+    spin_slice = slice(6 * tyres.n_bogies, tyres.n_q)
+    driving = np.flatnonzero(tyres.has_spin)
+    r_roll = tyres.r_roll[driving]
+    speed = model.speed
+    harmonics = model.harmonics if model.radius_deviation else []
+    n_driving = len(driving)
+    normal_force, deflection = model.normal_force, model.deflection
+    step = inputs.step
+
+    def pre_step(mbs_, t):
+        q = sd.GetODE2Coordinates()[ltg]
+        qd = sd.GetODE2Coordinates_t()[ltg]
+        u, ud = inputs.at(t)
+        dR = dRd = None
+        if harmonics:
+            psi, psid = q[spin_slice], qd[spin_slice]
+            w, wd = ramp(np.array([t]), model.ramp_s)
+            r, rt = harmonic_sum(harmonics, n_driving, speed * t / r_roll + psi)
+            dR = np.zeros(tyres.n)
+            dRd = np.zeros(tyres.n)
+            dR[driving] = w[0] * r
+            dRd[driving] = wd[0] * r + w[0] * rt * (speed / r_roll + psid)
+        f_n, f_s, f_x, delta = tyres.contact_forces(q, qd, u, ud, dR, dRd)
+        fv = tyres.generalized_forces(f_n, f_s, f_x) + K @ q + C @ qd
+        set_parameter(obj, "forceVector", fv)
+        if normal_force is not None:
+            i = int(round(t / step)) - 1
+            if 0 <= i < n_t:
+                normal_force[i] = f_n
+                deflection[i] = delta
+        model.last_time = t
+        return True
+
+    return pre_step

@@ -1,0 +1,127 @@
+"""Time integration of a built model: implicit generalized-alpha, results as Response."""
+from __future__ import annotations
+
+import logging
+import time as _time
+from dataclasses import dataclass
+from fractions import Fraction
+
+import numpy as np
+from scipy.signal import resample_poly
+
+import exudyn as exu
+
+from .errors import SolverError
+from .model import Model
+from .response import Response
+
+log = logging.getLogger(__name__)
+
+
+@dataclass
+class SolverSettings:
+    """How a model is integrated.
+
+    Parameters
+    ----------
+    step_s : float
+        Time step, s.
+    spectral_radius : float
+        Numerical damping rho_infinity of generalized-alpha (1: none).
+    newton : str
+        ``modified`` (Jacobian kept while it converges; fast) or ``full``.
+    """
+
+    step_s: float = 0.002
+    spectral_radius: float = 0.9
+    newton: str = "modified"
+
+
+@dataclass
+class Solution:
+    """Raw result of one integration."""
+
+    time: np.ndarray            # s, every step
+    accelerations: dict         # sensor name -> (n, 3) m/s^2
+    spring_displacement: dict   # air spring name -> (n, 3) m
+    normal_force: np.ndarray | None
+    deflection: np.ndarray | None
+    wall_s: float               # SolveDynamic only, s
+    end_time: float
+
+
+def simulation_settings(settings: SolverSettings, end_time: float) -> exu.SimulationSettings:
+    """Exudyn settings for a batch run: no solution file, sensors stored every step."""
+    ss = exu.SimulationSettings()
+    n = int(round(end_time / settings.step_s))
+    ss.timeIntegration.numberOfSteps = n
+    ss.timeIntegration.endTime = n * settings.step_s
+    ss.timeIntegration.generalizedAlpha.spectralRadius = settings.spectral_radius
+    ss.timeIntegration.newton.useModifiedNewton = settings.newton == "modified"
+    ss.timeIntegration.verboseMode = 0
+    ss.timeIntegration.adaptiveStep = True
+    ss.solution.file.write = False
+    ss.solution.sensors.writePeriod = settings.step_s
+    ss.linearSolver.solverType = exu.LinearSolverType.EXUdense
+    ss.displayComputationTime = False
+    ss.displayStatistics = False
+    return ss
+
+
+def solve(model: Model, settings: SolverSettings, end_time: float) -> Solution:
+    """Integrate ``model`` from t = 0 to ``end_time``.
+
+    Raises
+    ------
+    SolverError
+        If Newton does not converge; the message gives the time reached and what to try.
+    """
+    ss = simulation_settings(settings, end_time)
+    mbs = model.mbs
+    start = _time.perf_counter()
+    try:
+        ok = exu.SolveDynamic(mbs, ss, solverType=exu.DynamicSolverType.GeneralizedAlpha,
+                              showHints=False, showCausingItems=False)
+    except Exception as exc:  # Exudyn raises its own error types on divergence
+        ok = False
+        log.debug("SolveDynamic raised %r", exc)
+    wall = _time.perf_counter() - start
+    reached = model.last_time
+    if not ok or reached < ss.timeIntegration.endTime - 1.5 * settings.step_s:
+        raise SolverError(
+            f"time integration did not converge at t = {reached:.3f} s of {end_time:.3f} s "
+            f"(speed {model.speed * 3.6:g} km/h); try a smaller solver.step_s, newton: full, "
+            f"or a smaller excitation (a tyre may be bouncing off the beam)")
+    acc = {}
+    time = None
+    for name, s in model.sensors.items():
+        data = np.asarray(mbs.GetSensorStoredData(s))
+        time = data[:, 0]
+        acc[name] = data[:, 1:4]
+    springs = {name: np.asarray(mbs.GetSensorStoredData(s))[:, 1:4] for name, s in model.spring_sensors.items()}
+    return Solution(time, acc, springs, model.normal_force, model.deflection, wall, reached)
+
+
+def to_response(solution: Solution, speed_kmh: float, sample_rate_hz: float, t_start: float,
+                duration_s: float, name: str = "", metadata: dict | None = None) -> Response:
+    """Resample the sensor accelerations to the output rate and cut the record.
+
+    Anti-aliased polyphase resampling (scipy.signal.resample_poly) from the solver's
+    step rate; the record starts at ``t_start`` (after the run-in) and holds
+    ``duration_s * sample_rate_hz`` samples.
+    """
+    t = solution.time
+    h = float(np.median(np.diff(t)))
+    ratio = Fraction(sample_rate_hz * h).limit_denominator(1000)
+    n_out = int(round(duration_s * sample_rate_hz))
+    channels = {}
+    for sensor, a in solution.accelerations.items():
+        for k, axis in enumerate("xyz"):
+            y = resample_poly(a[:, k], ratio.numerator, ratio.denominator)
+            i0 = int(round(t_start * sample_rate_hz))
+            seg = y[i0:i0 + n_out]
+            if len(seg) < n_out:
+                raise SolverError(f"record too short: {len(seg)} of {n_out} samples")
+            channels[f"{sensor}_{axis}"] = seg
+    time = np.arange(n_out) / sample_rate_hz
+    return Response(time, channels, speed_kmh, source="simulation", name=name, metadata=metadata or {})

@@ -1,0 +1,237 @@
+"""The rolling-tyre contact: one force element for driving, guide and stabilizing tyres.
+
+Every tyre is a row of :class:`RollingTyreSet`. For tyre i on bogie b with contact
+point arm r_i (from the bogie's centre of gravity), outward surface normal n_i
+(from the beam toward the tyre), slip axis s_i (the tyre's lateral axis: y for a
+driving tyre, z for a guide or stabilizing tyre whose axis is vertical) and rolling
+direction x:
+
+* radial deflection from the (possibly out-of-round) radius at the current rotation
+  angle, delta = delta0 + u_n(t) + dR(theta) - d_n, with d_n the hub's displacement
+  along n and u_n the beam surface's displacement along n;
+* unilateral normal force F_n = max(0, k delta + c d(delta)/dt) where delta > 0,
+  else 0: a tyre that lifts off (or a guide tyre whose deflection exceeds its preload
+  deflection) carries nothing;
+* Fiala slip forces (Adams/Chrono transient Fiala form): lateral from the slip angle
+  alpha = atan(v_s / v), with v_s the contact point's velocity along the tyre's
+  rotated slip axis; longitudinal from the slip kappa = -v_sx / v where the wheel spin
+  is a degree of freedom (driving tyres): v_sx = v + v_cx - omega (R(theta) - delta).
+
+Kinematics are linear in the bodies' coordinates (small rotations; rigid-body
+angles stay below 1e-2 rad on a straight track, so the neglected terms are of order
+theta^2 |r| < 0.1 mm). The constitutive laws above are evaluated exactly.
+
+The element gives its exact generalized forces :meth:`RollingTyreSet.forces` and its
+linearization about static equilibrium (stiffness and damping matrices), which the
+model integrates implicitly; only the nonlinear remainder is applied per step.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+KINDS = ("driving", "guide", "stabilizing")
+
+
+@dataclass
+class TyreSpec:
+    """One tyre of the layout (ground frame, vehicle at rest, SI units)."""
+
+    name: str
+    kind: str
+    bogie: int                 # 0 front, 1 rear
+    contact: np.ndarray        # contact point (x, y, z), m
+    normal: np.ndarray         # outward surface normal, unit
+    slip_axis: np.ndarray      # tyre lateral axis, unit
+    surface: str               # beam surface name (see track.py)
+    radius: float              # unloaded radius, m
+    stiffness: float           # radial, N/m
+    damping: float             # radial, N s/m
+    preload: float             # static normal force, N
+    cornering_stiffness: float  # Fiala C_alpha, N/rad
+    slip_stiffness: float      # Fiala C_slip, N (0: free rolling, no spin DOF)
+    friction: tuple[float, float]
+    spin_index: int = -1       # index of its spin coordinate, -1 for none
+
+    @property
+    def static_deflection(self) -> float:
+        """Radial deflection under the preload, m."""
+        return self.preload / self.stiffness
+
+    @property
+    def rolling_radius(self) -> float:
+        """Loaded radius: unloaded radius minus static deflection, m."""
+        return self.radius - self.static_deflection
+
+
+@dataclass
+class RollingTyreSet:
+    """All tyres of a vehicle as one vectorized contact force element.
+
+    Generalized coordinates q (length ``n_q``): for each bogie its 6 rigid-body
+    coordinates (displacement x, y, z in m; small rotations about x, y, z in rad),
+    then one spin-angle deviation per driving tyre (rad, relative to nominal rolling
+    at v / rolling radius).
+
+    Parameters
+    ----------
+    tyres : list of TyreSpec
+    n_bogies : int
+    cog : ndarray, shape (n_bogies, 3)
+        Reference position of each bogie's centre of gravity, m.
+    speed : float
+        Running speed, m/s (> 0).
+    """
+
+    tyres: list[TyreSpec]
+    n_bogies: int
+    cog: np.ndarray
+    speed: float
+    n_q: int = field(init=False)
+
+    def __post_init__(self):
+        if self.speed <= 0:
+            raise ValueError("speed must be positive")
+        t = self.tyres
+        self.n = len(t)
+        self.n_spin = sum(1 for x in t if x.spin_index >= 0)
+        self.n_q = 6 * self.n_bogies + self.n_spin
+        self.names = [x.name for x in t]
+        self.kind = np.array([x.kind for x in t])
+        self.k = np.array([x.stiffness for x in t])
+        self.c = np.array([x.damping for x in t])
+        self.delta0 = np.array([x.static_deflection for x in t])
+        self.radius = np.array([x.radius for x in t])
+        self.r_roll = np.array([x.rolling_radius for x in t])
+        self.c_alpha = np.array([x.cornering_stiffness for x in t])
+        self.c_slip = np.array([x.slip_stiffness for x in t])
+        self.u_min = np.array([x.friction[0] for x in t])
+        self.u_max = np.array([x.friction[1] for x in t])
+        self.has_spin = np.array([x.spin_index >= 0 for x in t])
+        self.spin = np.array([x.spin_index for x in t])
+        self.J_n, self.J_s, self.G_s, self.J_x = self._jacobians()
+        # spin coordinates of the driving tyres (0 for the others, masked by has_spin)
+        self.S = np.zeros((self.n, self.n_q))
+        for i, x in enumerate(t):
+            if x.spin_index >= 0:
+                self.S[i, 6 * self.n_bogies + x.spin_index] = 1.0
+        self._forces_T = np.vstack([self.J_n, self.J_s, self.J_x]).T.copy()
+
+    def _jacobians(self):
+        n, nq = self.n, self.n_q
+        J_n = np.zeros((n, nq))
+        J_s = np.zeros((n, nq))
+        G_s = np.zeros((n, nq))
+        J_x = np.zeros((n, nq))
+        ex = np.array([1.0, 0.0, 0.0])
+        for i, t in enumerate(self.tyres):
+            b = 6 * t.bogie
+            r = t.contact - self.cog[t.bogie]
+            for J, e in ((J_n, t.normal), (J_s, t.slip_axis), (J_x, ex)):
+                J[i, b:b + 3] = e
+                J[i, b + 3:b + 6] = np.cross(r, e)
+            # the slip axis turns with the bogie: its heading adds v (theta x s0).x
+            G_s[i, b + 3:b + 6] = np.cross(t.slip_axis, ex)
+            if t.spin_index >= 0:
+                J_x[i, 6 * self.n_bogies + t.spin_index] = -t.rolling_radius
+        return J_n, J_s, G_s, J_x
+
+    # -- the constitutive law --------------------------------------------------------
+    def contact_forces(self, q, qd, u, ud, dR=None, dRd=None):
+        """Normal, lateral and longitudinal force of every tyre.
+
+        Parameters
+        ----------
+        q, qd : ndarray, shape (n_q,)
+            Coordinates and velocities (see class docstring).
+        u, ud : ndarray, shape (n,)
+            Beam surface displacement along each tyre's outward normal, m, and its rate, m/s.
+        dR, dRd : ndarray, shape (n,), optional
+            Radius deviation of each tyre at its current contact angle, m, and its rate, m/s.
+
+        Returns
+        -------
+        f_n, f_s, f_x, delta : ndarray, shape (n,)
+            Normal force (N, >= 0), lateral (slip-axis) force (N), longitudinal force (N)
+            and radial deflection (m) of each tyre.
+        """
+        v = self.speed
+        d_n = self.J_n @ q
+        dd_n = self.J_n @ qd
+        delta = self.delta0 + u - d_n
+        ddelta = ud - dd_n
+        if dR is not None:
+            delta = delta + dR
+            ddelta = ddelta + dRd
+        f_n = np.where(delta > 0.0, np.maximum(self.k * delta + self.c * ddelta, 0.0), 0.0)
+
+        tan_a = (self.J_s @ qd + v * (self.G_s @ q)) / v
+        # longitudinal slip: hub height above the surface is the effective rolling radius
+        spin_rate = self.S @ qd
+        r_eff = self.r_roll + d_n - u
+        v_cx = (self.J_x @ qd) + self.r_roll * spin_rate   # contact point's own x velocity
+        omega = v / self.r_roll + spin_rate
+        kappa = np.where(self.has_spin, -(v + v_cx - omega * r_eff) / v, 0.0)
+
+        uf = f_n * (self.u_max - (self.u_max - self.u_min) * np.minimum(1.0, np.sqrt(kappa**2 + tan_a**2)))
+        safe = np.where(uf > 0.0, uf, 1.0)
+        # Fiala lateral force
+        abs_t = np.abs(tan_a)
+        alpha_cr_tan = 3.0 * uf / np.where(self.c_alpha > 0, self.c_alpha, 1.0)
+        H = 1.0 - self.c_alpha * abs_t / (3.0 * safe)
+        f_s = np.where(abs_t <= alpha_cr_tan, -uf * (1.0 - H**3) * np.sign(tan_a), -uf * np.sign(tan_a))
+        # Fiala longitudinal force
+        kappa_cr = uf / (2.0 * np.where(self.c_slip > 0, self.c_slip, 1.0))
+        abs_k = np.abs(kappa)
+        f_x = np.where(abs_k < kappa_cr, self.c_slip * kappa,
+                       np.sign(kappa) * (uf - uf**2 / (4.0 * np.maximum(abs_k, 1e-300) * np.where(self.c_slip > 0, self.c_slip, 1.0))))
+        f_x = np.where(self.has_spin & (uf > 0.0), f_x, 0.0)
+        f_s = np.where(uf > 0.0, f_s, 0.0)
+        return f_n, f_s, f_x, delta
+
+    def generalized_forces(self, f_n, f_s, f_x):
+        """Generalized forces on q of the given tyre forces (virtual power)."""
+        return self._forces_T @ np.concatenate((f_n, f_s, f_x))
+
+    def forces(self, q, qd, u, ud, dR=None, dRd=None):
+        """Exact generalized tyre forces at (q, qd) and the inputs, shape (n_q,)."""
+        f_n, f_s, f_x, _ = self.contact_forces(q, qd, u, ud, dR, dRd)
+        return self.generalized_forces(f_n, f_s, f_x)
+
+    def linearization(self, eps: float = 1e-7):
+        """Stiffness and damping matrices about static equilibrium (q = 0, no input).
+
+        Central differences of :meth:`forces` (which is linear there up to second-order
+        slip terms), so the linear model is derived from the one force element.
+
+        Returns
+        -------
+        K, C : ndarray, shape (n_q, n_q)
+            ``Q(q, qd) ~ Q0 - K q - C qd``.
+        """
+        nq = self.n_q
+        z = np.zeros(nq)
+        zu = np.zeros(self.n)
+        K = np.zeros((nq, nq))
+        C = np.zeros((nq, nq))
+        for j in range(nq):
+            e = np.zeros(nq)
+            e[j] = eps
+            K[:, j] = -(self.forces(e, z, zu, zu) - self.forces(-e, z, zu, zu)) / (2 * eps)
+            C[:, j] = -(self.forces(z, e, zu, zu) - self.forces(z, -e, zu, zu)) / (2 * eps)
+        return K, C
+
+    def input_matrices(self):
+        """Generalized force per unit surface displacement and rate (n_q, n) each."""
+        z = np.zeros(self.n_q)
+        zu = np.zeros(self.n)
+        eps = 1e-7
+        B = np.zeros((self.n_q, self.n))
+        Bd = np.zeros((self.n_q, self.n))
+        for i in range(self.n):
+            e = np.zeros(self.n)
+            e[i] = eps
+            B[:, i] = (self.forces(z, z, e, zu) - self.forces(z, z, -e, zu)) / (2 * eps)
+            Bd[:, i] = (self.forces(z, z, zu, e) - self.forces(z, z, zu, -e)) / (2 * eps)
+        return B, Bd

@@ -1,0 +1,277 @@
+"""Vehicle parameter sets: schema, named vehicles, overrides and scalings.
+
+A vehicle is a named, documented parameter set in a YAML file (SI units; axes x
+forward, y left, z up, the running surface at z = 0, x = 0 at mid-car). The
+default vehicle ``chongqing-l2`` carries the reference data sheet of a Chongqing
+straddle-type monorail car; see ``cases/vehicles/chongqing-l2.yaml``.
+
+Keys the model needs beyond the data sheet have documented defaults here.
+"""
+from __future__ import annotations
+
+import copy
+from importlib import resources
+from pathlib import Path
+from typing import Annotated, Literal
+
+from pydantic import Field, field_validator, model_validator
+
+from .errors import CaseError
+from .schema import Strict, get_dotted, read_yaml, set_dotted, validate_model
+
+Positive = Annotated[float, Field(gt=0)]
+NonNegative = Annotated[float, Field(ge=0)]
+Vec3 = tuple[float, float, float]
+PositiveVec3 = tuple[Positive, Positive, Positive]
+
+SENSOR_NAMES = ("carbody_front", "carbody_rear", "carbody_centre", "bogie_front", "bogie_rear")
+
+
+def _friction(value):
+    lo, hi = value
+    if not 0 < lo <= hi:
+        raise ValueError("friction must be [U_min, U_max] with 0 < U_min <= U_max")
+    return value
+
+
+class Bending(Strict):
+    """First vertical bending mode of the car body (free-free uniform beam shape)."""
+
+    enabled: bool = False
+    frequency_hz: Positive = 9.0
+    damping_ratio: NonNegative = 0.02
+
+
+class CarBody(Strict):
+    mass: Positive
+    inertia: PositiveVec3
+    cog_height: float
+    length: Positive
+    floor_height: float
+    bending: Bending = Bending()
+
+
+class Bogie(Strict):
+    count: Literal[2] = 2
+    spacing: Positive
+    mass: Positive
+    inertia: PositiveVec3
+    cog_height: float
+
+
+class AirSpring(Strict):
+    per_bogie: Literal[2] = 2
+    lateral_spacing: Positive
+    height: float
+    vertical_stiffness: Positive
+    lateral_stiffness: Positive
+    longitudinal_stiffness: NonNegative
+    vertical_damping: NonNegative
+    lateral_damping: NonNegative
+    longitudinal_damping: NonNegative
+
+
+class TractionLink(Strict):
+    height: float
+    longitudinal_stiffness: Positive
+    longitudinal_damping: NonNegative
+
+
+class DrivingTyre(Strict):
+    per_bogie: Literal[4] = 4
+    wheelbase: Positive
+    lateral_spacing: Positive
+    radius: Positive
+    vertical_stiffness: Positive
+    vertical_damping: NonNegative
+    spin_inertia: Positive
+    slip_stiffness: NonNegative
+    cornering_stiffness: NonNegative
+    friction: tuple[Positive, Positive]
+
+    _check_friction = field_validator("friction")(classmethod(lambda cls, v: _friction(v)))
+
+
+class GuideTyre(Strict):
+    per_bogie: Literal[4] = 4
+    wheelbase: Positive
+    depth: float
+    radius: Positive
+    radial_stiffness: Positive
+    radial_damping: NonNegative
+    preload: NonNegative
+    cornering_stiffness: NonNegative
+    friction: tuple[Positive, Positive]
+
+    _check_friction = field_validator("friction")(classmethod(lambda cls, v: _friction(v)))
+
+
+class StabilizingTyre(Strict):
+    per_bogie: Literal[2] = 2
+    depth: float
+    radius: Positive
+    radial_stiffness: Positive
+    radial_damping: NonNegative
+    preload: NonNegative
+    cornering_stiffness: NonNegative
+    friction: tuple[Positive, Positive]
+
+    _check_friction = field_validator("friction")(classmethod(lambda cls, v: _friction(v)))
+
+
+class TrackBeam(Strict):
+    width: Positive
+    height: Positive
+    span: Positive
+
+
+class Vehicle(Strict):
+    """A complete vehicle parameter set (see the module docstring for the frame).
+
+    ``mean_position_restraint_hz`` is the one key beyond the data sheet: the
+    frequency (Hz) of a very soft restraint of the car body's mean longitudinal
+    position and of each driving tyre's spin angle in the moving frame. It keeps the
+    static problem regular; at 0.005 Hz it is far below any vibration of interest,
+    so the car is effectively free in surge.
+    """
+
+    name: str
+    description: str = ""
+    gravity: Positive
+    speed_range_kmh: tuple[Positive, Positive]
+    car_body: CarBody
+    bogie: Bogie
+    sensors: dict[str, Vec3]
+    air_spring: AirSpring
+    traction_link: TractionLink
+    driving_tyre: DrivingTyre
+    guide_tyre: GuideTyre
+    stabilizing_tyre: StabilizingTyre
+    track_beam: TrackBeam
+    mean_position_restraint_hz: Annotated[float, Field(gt=0, le=0.1)] = 0.005
+
+    @field_validator("sensors")
+    @classmethod
+    def _sensor_names(cls, value):
+        for key in value:
+            if key not in SENSOR_NAMES:
+                raise ValueError(f"sensor '{key}' is not one of {', '.join(SENSOR_NAMES)}")
+        return value
+
+    @model_validator(mode="after")
+    def _speed_range(self):
+        lo, hi = self.speed_range_kmh
+        if lo >= hi:
+            raise ValueError("speed_range_kmh must be [lowest, highest] with lowest < highest")
+        return self
+
+    # -- derived quantities used by the model and the tests --------------------------
+    @property
+    def total_mass(self) -> float:
+        """Car body plus all bogies, kg."""
+        return self.car_body.mass + self.bogie.count * self.bogie.mass
+
+    @property
+    def driving_tyre_load(self) -> float:
+        """Static vertical load of one driving tyre, N (symmetric car)."""
+        n = self.bogie.count * self.driving_tyre.per_bogie
+        return self.total_mass * self.gravity / n
+
+    @property
+    def static_tyre_deflection(self) -> float:
+        """Static radial deflection of a driving tyre, m."""
+        return self.driving_tyre_load / self.driving_tyre.vertical_stiffness
+
+    @property
+    def rolling_radius(self) -> float:
+        """Loaded rolling radius R0 - static deflection, m."""
+        return self.driving_tyre.radius - self.static_tyre_deflection
+
+    @property
+    def rolling_circumference(self) -> float:
+        """2 pi times the loaded rolling radius, m."""
+        import math
+
+        return 2 * math.pi * self.rolling_radius
+
+
+def known_vehicles() -> dict[str, Path]:
+    """Names of the vehicles shipped with the package and their files."""
+    folder = resources.files("monorail_exu") / "data" / "vehicles"
+    return {Path(str(p)).stem: Path(str(p)) for p in folder.iterdir() if str(p).endswith(".yaml")}
+
+
+def resolve_vehicle_source(ref: str, relative_to: Path | None = None, source: str = "vehicle") -> Path:
+    """The file of a vehicle given by name or by path (relative to the case file)."""
+    looks_like_path = ref.endswith((".yaml", ".yml")) or "/" in ref or "\\" in ref
+    if looks_like_path:
+        path = Path(ref)
+        if not path.is_absolute() and relative_to is not None:
+            path = relative_to / path
+        if not path.exists():
+            raise CaseError(f"{source}: vehicle file '{ref}' not found")
+        return path
+    known = known_vehicles()
+    if ref not in known:
+        raise CaseError(f"{source}: unknown vehicle '{ref}' (known vehicles: {', '.join(sorted(known))})")
+    return known[ref]
+
+
+def vehicle_data(ref: str, relative_to: Path | None = None, source: str = "vehicle") -> tuple[dict, Path]:
+    """Raw mapping of a vehicle file and its path."""
+    path = resolve_vehicle_source(ref, relative_to, source)
+    return read_yaml(path), path
+
+
+def apply_overrides(data: dict, overrides: dict, source: str) -> dict:
+    """Copy of ``data`` with dotted keys replaced (``air_spring.vertical_stiffness``)."""
+    out = copy.deepcopy(data)
+    for key, value in (overrides or {}).items():
+        set_dotted(out, key, value, source, "overrides")
+    return out
+
+
+def apply_scale(data: dict, scale: dict, source: str) -> dict:
+    """Copy of ``data`` with dotted keys multiplied by factors (lists elementwise)."""
+    out = copy.deepcopy(data)
+    for key, factor in (scale or {}).items():
+        if isinstance(factor, bool) or not isinstance(factor, (int, float)) or factor <= 0:
+            raise CaseError(f"{source}: scale.{key}: factor must be a positive number (got {factor!r})")
+        try:
+            value = get_dotted(out, key)
+        except KeyError:
+            set_dotted(out, key, None, source, "scale")  # raises with a did-you-mean
+            raise
+        if isinstance(value, bool) or not (
+            isinstance(value, (int, float)) or (isinstance(value, list) and all(isinstance(v, (int, float)) for v in value))
+        ):
+            raise CaseError(f"{source}: scale.{key}: only numbers can be scaled (value is {value!r})")
+        scaled = [v * factor for v in value] if isinstance(value, list) else value * factor
+        set_dotted(out, key, scaled, source, "scale")
+    return out
+
+
+def load_vehicle(ref: str = "chongqing-l2", overrides: dict | None = None, scale: dict | None = None,
+                 relative_to: Path | None = None, source: str | None = None) -> Vehicle:
+    """Load a vehicle by name or path, apply dotted overrides and scalings, validate.
+
+    Parameters
+    ----------
+    ref : str
+        A known vehicle name (see :func:`known_vehicles`) or a YAML path.
+    overrides : dict, optional
+        Dotted key -> new value, e.g. ``{"air_spring.vertical_stiffness": 4.5e5}``.
+    scale : dict, optional
+        Dotted key -> factor, e.g. ``{"car_body.mass": 1.5}``.
+
+    Examples
+    --------
+    >>> v = load_vehicle("chongqing-l2")
+    >>> round(v.static_tyre_deflection, 4), round(v.rolling_radius, 4)
+    (0.0296, 0.4734)
+    """
+    data, path = vehicle_data(ref, relative_to, source or "vehicle")
+    where = source or str(path)
+    data = apply_overrides(data, overrides or {}, where)
+    data = apply_scale(data, scale or {}, where)
+    return validate_model(Vehicle, data, str(path) if not (overrides or scale) else f"{where} (vehicle {ref})")
