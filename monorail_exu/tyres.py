@@ -111,12 +111,21 @@ class RollingTyreSet:
         self.has_spin = np.array([x.spin_index >= 0 for x in t])
         self.spin = np.array([x.spin_index for x in t])
         self.J_n, self.J_s, self.G_s, self.J_x = self._jacobians()
-        # spin coordinates of the driving tyres (0 for the others, masked by has_spin)
-        self.S = np.zeros((self.n, self.n_q))
-        for i, x in enumerate(t):
-            if x.spin_index >= 0:
-                self.S[i, 6 * self.n_bogies + x.spin_index] = 1.0
-        self._forces_T = np.vstack([self.J_n, self.J_s, self.J_x]).T.copy()
+        self.driving = np.flatnonzero(self.has_spin)
+        d = self.driving
+        # spin coordinates of the driving tyres
+        self.S = np.zeros((len(d), self.n_q))
+        for row, i in enumerate(d):
+            self.S[row, 6 * self.n_bogies + self.spin[i]] = 1.0
+        # all kinematic quantities in two products: rates (normal, slip axis, rolling
+        # slip, spin) and displacements (normal, heading of the slip axis)
+        self._rates = np.vstack([self.J_n, self.J_s / self.speed, self.J_x[d], self.S])
+        self._displacements = np.vstack([self.J_n, self.G_s])
+        self._forces_T = np.vstack([self.J_n, self.J_s, self.J_x[d]]).T.copy()
+        self._k_d, self._r_d = self.c_slip[d], self.r_roll[d]
+        self._safe_c_slip = np.where(self._k_d > 0, self._k_d, 1.0)
+        self._third_c_alpha = self.c_alpha / 3.0
+        self._du = self.u_max - self.u_min
 
     def _jacobians(self):
         n, nq = self.n, self.n_q
@@ -152,42 +161,40 @@ class RollingTyreSet:
 
         Returns
         -------
-        f_n, f_s, f_x, delta : ndarray, shape (n,)
-            Normal force (N, >= 0), lateral (slip-axis) force (N), longitudinal force (N)
-            and radial deflection (m) of each tyre.
+        f_n, f_s : ndarray, shape (n,)
+            Normal force (N, >= 0) and lateral (slip-axis) force (N) of every tyre.
+        f_x : ndarray, shape (n_driving,)
+            Longitudinal force of the driving tyres, N.
+        delta : ndarray, shape (n,)
+            Radial deflection, m (<= 0: the tyre is off the beam).
         """
-        v = self.speed
-        d_n = self.J_n @ q
-        dd_n = self.J_n @ qd
+        n, nd = self.n, len(self.driving)
+        rates = self._rates @ qd
+        disp = self._displacements @ q
+        d_n = disp[:n]
         delta = self.delta0 + u - d_n
-        ddelta = ud - dd_n
+        ddelta = ud - rates[:n]
         if dR is not None:
             delta = delta + dR
             ddelta = ddelta + dRd
-        f_n = np.where(delta > 0.0, np.maximum(self.k * delta + self.c * ddelta, 0.0), 0.0)
-
-        tan_a = (self.J_s @ qd + v * (self.G_s @ q)) / v
-        # longitudinal slip: hub height above the surface is the effective rolling radius
-        spin_rate = self.S @ qd
-        r_eff = self.r_roll + d_n - u
-        v_cx = (self.J_x @ qd) + self.r_roll * spin_rate   # contact point's own x velocity
-        omega = v / self.r_roll + spin_rate
-        kappa = np.where(self.has_spin, -(v + v_cx - omega * r_eff) / v, 0.0)
-
-        uf = f_n * (self.u_max - (self.u_max - self.u_min) * np.minimum(1.0, np.sqrt(kappa**2 + tan_a**2)))
-        safe = np.where(uf > 0.0, uf, 1.0)
-        # Fiala lateral force
-        abs_t = np.abs(tan_a)
-        alpha_cr_tan = 3.0 * uf / np.where(self.c_alpha > 0, self.c_alpha, 1.0)
-        H = 1.0 - self.c_alpha * abs_t / (3.0 * safe)
-        f_s = np.where(abs_t <= alpha_cr_tan, -uf * (1.0 - H**3) * np.sign(tan_a), -uf * np.sign(tan_a))
-        # Fiala longitudinal force
-        kappa_cr = uf / (2.0 * np.where(self.c_slip > 0, self.c_slip, 1.0))
-        abs_k = np.abs(kappa)
-        f_x = np.where(abs_k < kappa_cr, self.c_slip * kappa,
-                       np.sign(kappa) * (uf - uf**2 / (4.0 * np.maximum(abs_k, 1e-300) * np.where(self.c_slip > 0, self.c_slip, 1.0))))
-        f_x = np.where(self.has_spin & (uf > 0.0), f_x, 0.0)
-        f_s = np.where(uf > 0.0, f_s, 0.0)
+        f_n = np.maximum(self.k * delta + self.c * ddelta, 0.0) * (delta > 0.0)
+        tan_a = rates[n:2 * n] + disp[n:]
+        # longitudinal slip; the hub's height above the surface is the rolling radius
+        d = self.driving
+        spin_rate = rates[2 * n + nd:]
+        v_sx = rates[2 * n:2 * n + nd] - (self.speed / self._r_d + spin_rate) * (d_n[d] - u[d])
+        kappa = -v_sx / self.speed
+        slip = tan_a * tan_a
+        slip[d] += kappa * kappa
+        uf = f_n * (self.u_max - self._du * np.minimum(1.0, np.sqrt(slip)))
+        # Fiala lateral force, one expression for both regimes (x >= 1: full sliding)
+        x = np.minimum(self._third_c_alpha * np.abs(tan_a) / (uf + 1e-30), 1.0)
+        f_s = -uf * (1.0 - (1.0 - x) ** 3) * np.sign(tan_a)
+        # Fiala longitudinal force; y >= 1 beyond the critical slip
+        ufd = uf[d]
+        y = 2.0 * self._safe_c_slip * np.abs(kappa) / (ufd + 1e-30)
+        f_x = np.sign(kappa) * ufd * np.where(y < 1.0, 0.5 * y, 1.0 - 0.5 / np.maximum(y, 1.0))
+        f_x *= self._k_d > 0
         return f_n, f_s, f_x, delta
 
     def generalized_forces(self, f_n, f_s, f_x):
