@@ -29,13 +29,14 @@ class TrackSection(Strict):
     track_class: int = Field(6, ge=1, le=6, alias="class", description="FRA track class 1-6")
     wavelength_band_m: tuple[Positive, Positive] = Field((0.5, 10.0), description="shortest, longest wavelength, m")
     scale: NonNegative = Field(1.0, description="amplitude factor on the spectrum (0: smooth beam)")
-    seed: int = Field(1, description="random seed of the profiles")
+    seed: int = Field(1, ge=0, description="random seed of the profiles")
     vertical: bool = Field(True, description="vertical profile of the running surfaces")
     cross_level: bool = Field(False, description="left-right height difference from its spectrum")
     alignment: bool = Field(True, description="lateral beam shift on the guide surfaces")
     width_variation: bool = Field(False, description="beam width variation on the guide surfaces")
     profile_csv: str | None = Field(None, description="measured vertical profile (position_m, elevation_m)")
     start_position_m: float = Field(0.0, description="track position of the car centre at t = 0, m")
+    shaker: ShakerSection | None = Field(None, description="test-rig multi-sine input instead of a track")
 
     @field_validator("wavelength_band_m")
     @classmethod
@@ -43,6 +44,13 @@ class TrackSection(Strict):
         if v[0] >= v[1]:
             raise ValueError("wavelength_band_m must be [shortest, longest] with shortest < longest")
         return v
+
+
+class ShakerSection(Strict):
+    """Test-rig input: the same vertical multi-sine under every driving tyre."""
+
+    frequencies_hz: Annotated[list[Positive], Field(min_length=1)]
+    amplitude_mm: Positive = Field(0.2, description="displacement amplitude of each sine, mm")
 
 
 class WheelDefect(Strict):
@@ -58,13 +66,13 @@ class WheelsSection(Strict):
     """Wheel out-of-round, by either of the two methods of the study."""
 
     method: Literal["equivalent_irregularity", "radius_deviation"] = "equivalent_irregularity"
-    seed: int = Field(0, description="seed of random phases")
+    seed: int = Field(0, ge=0, description="seed of random phases")
     out_of_round: list[WheelDefect] = Field(default_factory=list)
 
 
 class RunSection(Strict):
     speeds_kmh: Annotated[list[Positive], Field(min_length=1)] = Field(description="constant running speeds, km/h")
-    duration_s: Positive = Field(30.0, description="recorded length per speed, s")
+    duration_s: Annotated[float, Field(ge=10.0)] = Field(30.0, description="recorded length per speed, s (at least 10 s, the shortest valid measured run)")
     sample_rate_hz: Annotated[float, Field(ge=100)] = Field(200.0, description="output sampling rate, Hz")
     run_in_s: NonNegative = Field(6.0, description="simulated before recording starts, s")
 

@@ -56,7 +56,8 @@ class TyreInputs:
 
 def tabulate_inputs(tyres, speed: float, time: np.ndarray, step: float, surfaces=None,
                     x_start: float = 0.0, ramp_s: float = 0.0,
-                    harmonics: list[Harmonic] = (), equivalent_irregularity: bool = True) -> TyreInputs:
+                    harmonics: list[Harmonic] = (), equivalent_irregularity: bool = True,
+                    shaker: tuple[list[float], float] | None = None) -> TyreInputs:
     """Surface inputs of every tyre on the time grid.
 
     Parameters
@@ -73,6 +74,9 @@ def tabulate_inputs(tyres, speed: float, time: np.ndarray, step: float, surfaces
     harmonics : list of Harmonic
         Wheel out-of-round; added here as an equivalent irregularity (method 1) if
         ``equivalent_irregularity``, else applied as a radius deviation by the model.
+    shaker : (frequencies_hz, amplitude), optional
+        Test-rig input: u = amplitude * sum_k sin(2 pi f_k t) (m) under every driving
+        tyre, in phase, faded in like the other inputs.
     """
     n = len(tyres)
     u = np.zeros((len(time), n))
@@ -94,4 +98,13 @@ def tabulate_inputs(tyres, speed: float, time: np.ndarray, step: float, surfaces
             col = tyres.index(t)
             u[:, col] += w * dR[:, j]
             ud[:, col] += wd * dR[:, j] + w * dRt[:, j] * speed / r_roll[j]
+    if shaker is not None:
+        frequencies, amplitude = shaker
+        w_k = 2 * np.pi * np.asarray(frequencies)[None, :]
+        z = amplitude * np.sin(w_k * time[:, None]).sum(axis=1)
+        zd = amplitude * (w_k * np.cos(w_k * time[:, None])).sum(axis=1)
+        for col, t in enumerate(tyres):
+            if t.spin_index >= 0:
+                u[:, col] += w * z
+                ud[:, col] += wd * z + w * zd
     return TyreInputs(time, step, u, ud)

@@ -16,7 +16,9 @@ SIDES = (("left", 1.0), ("right", -1.0))
 
 
 def bogie_x(vehicle: Vehicle) -> list[float]:
-    """Longitudinal position of each bogie centre, m (front first)."""
+    """Longitudinal position of each bogie centre, m (front first; a one-bogie rig at 0)."""
+    if vehicle.bogie.count == 1:
+        return [0.0]
     half = vehicle.bogie.spacing / 2
     return [half, -half]
 

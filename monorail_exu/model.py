@@ -73,6 +73,7 @@ class Model:
     normal_force: np.ndarray | None = None
     deflection: np.ndarray | None = None
     last_time: float = 0.0
+    progress: object = None   # callable(t) called about once per simulated second
 
     @property
     def step(self) -> float:
@@ -209,6 +210,7 @@ def _make_pre_step(model: Model):
     n_driving = len(driving)
     normal_force, deflection = model.normal_force, model.deflection
     step = inputs.step
+    next_report = [1.0]
 
     def pre_step(mbs_, t):
         q = sd.GetODE2Coordinates()[ltg]
@@ -232,6 +234,9 @@ def _make_pre_step(model: Model):
                 normal_force[i] = f_n
                 deflection[i] = delta
         model.last_time = t
+        if t >= next_report[0] and model.progress is not None:
+            next_report[0] += 1.0
+            model.progress(t)
         return True
 
     return pre_step

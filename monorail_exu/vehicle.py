@@ -52,7 +52,10 @@ class CarBody(Strict):
 
 
 class Bogie(Strict):
-    count: Literal[2] = 2
+    """Bogie frames; ``count: 1`` is the one-bogie test rig (one bogie at x = 0
+    under the car body's share given in the file)."""
+
+    count: Literal[1, 2] = 2
     spacing: Positive
     mass: Positive
     inertia: PositiveVec3
@@ -163,6 +166,8 @@ class Vehicle(Strict):
         lo, hi = self.speed_range_kmh
         if lo >= hi:
             raise ValueError("speed_range_kmh must be [lowest, highest] with lowest < highest")
+        if self.bogie.count == 1 and any(k.endswith("_rear") for k in self.sensors):
+            raise ValueError("a one-bogie vehicle (bogie.count: 1) has no rear sensors")
         return self
 
     # -- derived quantities used by the model and the tests --------------------------

@@ -1,0 +1,118 @@
+"""Command line: ``monorail-exu run | modes | validate | ...``; a thin layer on the orchestrators.
+
+Bad input is reported as one line per problem (file and key path) with exit status
+2 and no traceback (``--debug`` shows it); a run that fails exits with status 1.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import logging
+import sys
+from pathlib import Path
+
+from .errors import CaseError, MeasurementError, SolverError
+
+log = logging.getLogger("monorail_exu")
+
+
+def _case(args):
+    from .case import load_case, parse_set
+
+    return load_case(args.case, parse_set(getattr(args, "set", None) or []))
+
+
+def cmd_run(args) -> int:
+    from .run import run_case
+
+    case = _case(args)
+    result = run_case(case, out=args.out, force=args.force, progress=not args.quiet)
+    for r in result.runs:
+        m = result.metrics["runs"][r.name]
+        w = m["channels"].get("carbody_front_z", {}).get("sperling")
+        lift = f", tyre lift-off {max(r.liftoff_s.values()):.2f} s" if r.liftoff_s else ""
+        print(f"{r.response.speed_kmh:g} km/h: real-time factor {r.real_time_factor:.1f}, "
+              f"rolling circumference {r.rolling_circumference_m:.4f} m"
+              + (f", Sperling vertical (front) {w:.2f}" if w is not None else "") + lift)
+    print(f"results written to {result.out}")
+    return 0
+
+
+def cmd_modes(args) -> int:
+    from .modes import case_modes
+
+    case = _case(args)
+    speed = args.speed if args.speed is not None else case.run.speeds_kmh[0]
+    lo, hi = case.vehicle.speed_range_kmh
+    if not lo <= speed <= hi:
+        raise CaseError(f"--speed: {speed:g} km/h is outside the vehicle's range {lo:g}-{hi:g} km/h")
+    found = case_modes(case, speed)
+    if args.json:
+        print(json.dumps({"speed_kmh": float(speed), "modes": [m.as_dict() for m in found]}))
+    else:
+        print(f"modes of {case.vehicle.name} at {speed:g} km/h (undamped natural frequency, damping ratio)")
+        for m in found:
+            print(f"  {m.label:<24s} {m.frequency_hz:8.3f} Hz   {m.damping_ratio:6.3f}")
+    return 0
+
+
+def cmd_validate(args) -> int:
+    from .validate import validate_file
+
+    kind = validate_file(args.file)
+    print(f"{args.file}: valid {kind}")
+    return 0
+
+
+def build_parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(prog="monorail-exu", description="Straddle-type monorail vehicle dynamics on Exudyn")
+    p.add_argument("--debug", action="store_true", help="show tracebacks and debug logging")
+    sub = p.add_subparsers(dest="command", required=True)
+
+    r = sub.add_parser("run", help="simulate a case file and write its results folder")
+    r.add_argument("case", help="case file (format: monorail-case/1)")
+    r.add_argument("--out", help="results folder (default results/<case name>/)")
+    r.add_argument("--set", action="append", metavar="KEY=VALUE",
+                   help="change a case key, e.g. run.speeds_kmh=[60] or scale.car_body.mass=1.5")
+    r.add_argument("--force", action="store_true", help="replace a non-empty results folder")
+    r.add_argument("--quiet", action="store_true", help="no progress bar")
+    r.set_defaults(func=cmd_run)
+
+    m = sub.add_parser("modes", help="modes of the vehicle linearized about static equilibrium")
+    m.add_argument("case")
+    m.add_argument("--speed", type=float, help="speed in km/h (default: the case's first speed)")
+    m.add_argument("--json", action="store_true", help="print only JSON on stdout")
+    m.add_argument("--set", action="append", metavar="KEY=VALUE")
+    m.set_defaults(func=cmd_modes)
+
+    v = sub.add_parser("validate", help="check any file the project reads (dispatched on format:)")
+    v.add_argument("file")
+    v.set_defaults(func=cmd_validate)
+    return p
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    logging.basicConfig(level=logging.DEBUG if args.debug else logging.WARNING,
+                        format="%(levelname)s %(name)s: %(message)s")
+    try:
+        return args.func(args)
+    except (CaseError, MeasurementError) as exc:
+        if args.debug:
+            raise
+        for line in str(exc).splitlines():
+            print(f"error: {line}", file=sys.stderr)
+        return 2
+    except SolverError as exc:
+        if args.debug:
+            raise
+        print(f"error: {exc}", file=sys.stderr)
+        return 1
+    except KeyboardInterrupt:
+        print("interrupted; no results were written", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,28 @@
+"""Modes of a case's vehicle at one speed (the ``modes`` command)."""
+from __future__ import annotations
+
+import numpy as np
+
+from .case import Case
+from .excitation import tabulate_inputs
+from .layout import tyre_layout
+from .linear import LinearModel, Mode, linearize, modes
+from .model import build_model
+
+
+def static_model(case: Case, speed_kmh: float):
+    """The case's vehicle built at one speed without excitation (static equilibrium)."""
+    step = case.solver.step_s
+    time = np.arange(3) * step
+    inputs = tabulate_inputs(tyre_layout(case.vehicle), speed_kmh / 3.6, time, step)
+    return build_model(case.vehicle, speed_kmh, inputs, record_forces=False)
+
+
+def case_linear_model(case: Case, speed_kmh: float) -> LinearModel:
+    """Linear model (M, C, K) of the case's vehicle at one speed."""
+    return linearize(static_model(case, speed_kmh))
+
+
+def case_modes(case: Case, speed_kmh: float) -> list[Mode]:
+    """Modes of the case's vehicle at one speed, lowest first."""
+    return modes(case_linear_model(case, speed_kmh))

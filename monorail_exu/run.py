@@ -1,0 +1,261 @@
+"""Running a case: one simulation per speed, results written whole.
+
+``run_case(case)`` is the orchestrator behind ``monorail-exu run``; ``simulate_run``
+is its unit of work (one speed), also used by parameter studies.
+"""
+from __future__ import annotations
+
+import logging
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from tqdm.auto import tqdm
+
+from .case import Case
+from .excitation import tabulate_inputs
+from .layout import tyre_layout
+from .measurement import write_measurement
+from .metrics import run_metrics
+from .model import build_model
+from .response import Response
+from .results import check_target, staged_folder, write_json, write_yaml
+from .solve import SolverSettings, solve, to_response
+from .track import build_track_surfaces, read_profile_csv
+from .wheels import resolve_harmonics
+
+log = logging.getLogger(__name__)
+
+#: Extra simulated time after the record, s: room for the resampling filter's edge.
+TAIL_S = 0.5
+
+
+@dataclass
+class RunResult:
+    """One simulated run at one speed.
+
+    Attributes
+    ----------
+    response : Response
+        Sensor accelerations at the output rate, m/s^2.
+    forces : dict of str to ndarray
+        ``time`` (s) and per tyre its normal force (N), per air spring its vertical
+        deflection from static equilibrium (m, compression positive), at the output rate.
+    liftoff_s : dict of str to float
+        Seconds of the record during which each tyre was off the beam (only tyres
+        that lifted off).
+    rolling_circumference_m : float
+        2 pi times the driving tyres' loaded radius under the actual static load, m.
+    solver_wall_s : float
+        Wall time of the time integration alone, s.
+    simulated_s : float
+        Simulated time including run-in, s.
+    """
+
+    response: Response
+    forces: dict
+    liftoff_s: dict
+    rolling_circumference_m: float
+    solver_wall_s: float
+    simulated_s: float
+
+    @property
+    def real_time_factor(self) -> float:
+        """Simulated seconds per wall second of the time integration."""
+        return self.simulated_s / self.solver_wall_s
+
+    @property
+    def name(self) -> str:
+        return self.response.name
+
+
+@dataclass
+class CaseResult:
+    """All runs of a case, their metrics, and the folder they were written to."""
+
+    case: Case
+    runs: list[RunResult]
+    metrics: dict = field(default_factory=dict)
+    out: Path | None = None
+
+    @property
+    def responses(self) -> list[Response]:
+        return [r.response for r in self.runs]
+
+
+def run_file_name(speed_kmh: float) -> str:
+    """CSV file name of the run at one speed: ``run_60kmh.csv``."""
+    return f"run_{speed_kmh:g}kmh.csv"
+
+
+def track_surfaces_for(case: Case, speed: float, total_s: float):
+    """Beam surfaces covering every tyre's path during the run (None: smooth beam)."""
+    tr = case.track
+    if tr.shaker is not None or (tr.scale == 0 and tr.profile_csv is None):
+        return None
+    tyres = tyre_layout(case.vehicle)
+    xs = [t.contact[0] for t in tyres]
+    start = tr.start_position_m + min(xs) - 1.0
+    length = speed * total_s + (max(xs) - min(xs)) + 2.0
+    profile = read_profile_csv(case.profile_path) if tr.profile_csv else None
+    return build_track_surfaces(length, tr.seed, track_class=tr.track_class, wavelength_band_m=tuple(tr.wavelength_band_m),
+                                scale=tr.scale, vertical=tr.vertical, cross_level=tr.cross_level,
+                                alignment=tr.alignment, width_variation=tr.width_variation,
+                                start_m=start, profile=profile)
+
+
+def ramp_duration(case: Case) -> float:
+    """Fade-in of all inputs, s: half the run-in, at most 2 s."""
+    return min(case.run.run_in_s / 2.0, 2.0)
+
+
+def simulate_run(case: Case, speed_kmh: float, progress=None) -> RunResult:
+    """Simulate one speed of a case from static equilibrium.
+
+    Parameters
+    ----------
+    case : Case
+    speed_kmh : float
+        Constant running speed, km/h.
+    progress : callable, optional
+        Called with the simulated time (s) about once per simulated second.
+    """
+    vehicle = case.vehicle
+    speed = speed_kmh / 3.6
+    run, sol = case.run, case.solver
+    settings = SolverSettings(sol.step_s, sol.spectral_radius, sol.newton)
+    total = run.run_in_s + run.duration_s + TAIL_S
+    n_steps = int(round(total / settings.step_s))
+    time = np.arange(n_steps + 1) * settings.step_s
+    tyres = tyre_layout(vehicle)
+    driving_names = [t.name for t in tyres if t.kind == "driving"]
+    harmonics = resolve_harmonics(case.wheels, driving_names)
+    method1 = case.wheels.method == "equivalent_irregularity"
+    shaker = case.track.shaker
+    ramp_s = ramp_duration(case)
+    inputs = tabulate_inputs(
+        tyres, speed, time, settings.step_s, track_surfaces_for(case, speed, total),
+        x_start=case.track.start_position_m, ramp_s=ramp_s, harmonics=harmonics,
+        equivalent_irregularity=method1,
+        shaker=(shaker.frequencies_hz, shaker.amplitude_mm * 1e-3) if shaker else None)
+    model = build_model(vehicle, speed_kmh, inputs, harmonics=harmonics, radius_deviation=not method1,
+                        ramp_s=ramp_s)
+    model.progress = progress
+    log.info("%s: %g km/h, %d steps of %g s", case.name, speed_kmh, n_steps, settings.step_s)
+    solution = solve(model, settings, n_steps * settings.step_s)
+    circumference = float(np.mean(model.rolling_circumference))
+    name = run_file_name(speed_kmh)
+    metadata = {"rolling_circumference_m": circumference,
+                "start_position_m": case.track.start_position_m + speed * run.run_in_s}
+    response = to_response(solution, speed_kmh, run.sample_rate_hz, run.run_in_s, run.duration_s, name, metadata)
+    forces, liftoff = _forces_at_output(model, solution, run.sample_rate_hz, run.run_in_s, run.duration_s)
+    return RunResult(response, forces, liftoff, circumference, solution.wall_s, n_steps * settings.step_s)
+
+
+def _forces_at_output(model, solution, fs, t_start, duration):
+    """Tyre normal forces and air-spring deflections on the output time grid."""
+    n_out = int(round(duration * fs))
+    t_out = t_start + np.arange(n_out) / fs
+    t_sim = solution.time
+    forces = {"time": t_out - t_start}
+    liftoff = {}
+    record = (t_sim >= t_start - 1e-9) & (t_sim < t_start + duration - 1e-9)
+    h = float(np.median(np.diff(t_sim)))
+    if solution.normal_force is not None:
+        nf = solution.normal_force[: len(t_sim)]
+        for i, name in enumerate(model.tyres.names):
+            forces[f"{name}_normal_force"] = np.interp(t_out, t_sim, nf[:, i])
+            off = float(np.count_nonzero(nf[record, i] <= 0.0) * h)
+            if off > 0:
+                liftoff[name] = off
+    for name, d in solution.spring_displacement.items():
+        forces[f"{name}_deflection"] = np.interp(t_out, t_sim, -(d[:, 2] - d[0, 2]))
+    return forces, liftoff
+
+
+def case_metrics(case: Case, runs: list[RunResult]) -> dict:
+    """The content of ``metrics.json``."""
+    out = {"case": case.name, "runs": {}}
+    for r in runs:
+        entry = {"speed_kmh": r.response.speed_kmh,
+                 "solver_wall_s": round(r.solver_wall_s, 4),
+                 "real_time_factor": round(r.real_time_factor, 3),
+                 "rolling_circumference_m": round(r.rolling_circumference_m, 5),
+                 "tyre_liftoff_s": {k: round(v, 4) for k, v in r.liftoff_s.items()}}
+        entry.update(run_metrics(r.response))
+        out["runs"][r.name] = entry
+    return out
+
+
+def write_case_results(result: CaseResult, folder: Path) -> None:
+    """Write a case's results into ``folder`` (which must be empty)."""
+    case = result.case
+    write_measurement(folder, result.responses, vehicle=case.vehicle.name,
+                      description=f"simulated by monorail-exu, case {case.name}",
+                      extra_manifest={"source": "simulation", "case": case.name})
+    write_yaml(folder / "case.resolved.yaml", case.resolved())
+    write_json(folder / "metrics.json", result.metrics)
+    if case.output.forces:
+        (folder / "forces").mkdir()
+        for r in result.runs:
+            columns = list(r.forces)
+            data = np.column_stack([r.forces[c] for c in columns])
+            np.savetxt(folder / "forces" / r.name.replace("run_", "forces_"), data, delimiter=",",
+                       header=",".join(columns), comments="", fmt="%.9g")
+    if case.output.plots:
+        import matplotlib
+
+        matplotlib.use("Agg")
+        from .reporting import plot_run_spectra
+
+        (folder / "plots").mkdir()
+        for r in result.runs:
+            fig = plot_run_spectra(r.response)
+            fig.savefig(folder / "plots" / r.name.replace(".csv", "_spectra.png"), dpi=110)
+            import matplotlib.pyplot as plt
+
+            plt.close(fig)
+
+
+def default_out(case: Case) -> Path:
+    """``results/<case name>/``."""
+    return Path("results") / case.name
+
+
+def run_case(case: Case, out: str | Path | None = None, force: bool = False, progress: bool = False,
+             write: bool = True) -> CaseResult:
+    """Simulate every speed of a case and write its results folder.
+
+    Parameters
+    ----------
+    case : Case
+    out : path, optional
+        Results folder (default ``results/<case name>/``). It is created if missing; an
+        existing empty folder is fine, a non-empty one is refused unless ``force``.
+    progress : bool
+        Show a progress bar (simulated seconds) on stderr.
+    write : bool
+        False: return the results without writing anything.
+
+    Returns
+    -------
+    CaseResult
+    """
+    out = Path(out) if out is not None else default_out(case)
+    if write:
+        check_target(out, force)
+    total = len(case.run.speeds_kmh) * (case.run.run_in_s + case.run.duration_s + TAIL_S)
+    runs = []
+    with tqdm(total=round(total), unit="s sim", disable=not progress, leave=False,
+              desc=case.name) as bar:
+        for speed in case.run.speeds_kmh:
+            bar.set_postfix_str(f"{speed:g} km/h")
+            done_before = bar.n
+            runs.append(simulate_run(case, speed, progress=lambda t, b=bar, d=done_before: b.update(
+                max(0, round(d + t) - b.n))))
+    result = CaseResult(case, runs, case_metrics(case, runs), out if write else None)
+    if write:
+        with staged_folder(out, force) as tmp:
+            write_case_results(result, tmp)
+    return result

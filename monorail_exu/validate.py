@@ -1,0 +1,49 @@
+"""``monorail-exu validate FILE``: check any file kind the project reads."""
+from __future__ import annotations
+
+from pathlib import Path
+
+from .case import CASE_FORMAT, load_case
+from .errors import CaseError
+from .schema import read_yaml, validate_model
+from .vehicle import Vehicle
+
+
+def validate_file(path: str | Path) -> str:
+    """Validate a file by its ``format:`` key; return the kind found.
+
+    Case files (``monorail-case/1``), study files (``monorail-study/1``), measured
+    data sets (``monorail-measurement/1``: the folder or its manifest) and vehicle
+    files (no ``format`` key; recognised by ``car_body``).
+
+    Raises
+    ------
+    CaseError, MeasurementError
+        One line per problem.
+    """
+    path = Path(path)
+    if path.is_dir():
+        from .measurement import read_measurement
+
+        read_measurement(path)
+        return "measured data set (monorail-measurement/1)"
+    data = read_yaml(path)
+    fmt = data.get("format")
+    if fmt == CASE_FORMAT:
+        load_case(path)
+        return f"case ({CASE_FORMAT})"
+    if fmt == "monorail-measurement/1":
+        from .measurement import read_measurement
+
+        read_measurement(path.parent)
+        return "measured data set (monorail-measurement/1)"
+    if fmt == "monorail-study/1":
+        from .study import load_study
+
+        load_study(path)
+        return "study (monorail-study/1)"
+    if fmt is None and "car_body" in data:
+        validate_model(Vehicle, data, str(path))
+        return "vehicle"
+    known = ", ".join([CASE_FORMAT, "monorail-study/1", "monorail-measurement/1"])
+    raise CaseError(f"{path}: format: unknown file kind {fmt!r} (expected one of: {known}, or a vehicle file)")
