@@ -336,7 +336,7 @@ def dominant_peak(frequency_hz, values, fmin=None, fmax=None):
     Measured on a sine: Hann-windowed spectrum, frequency error <= 0.017 line spacing
     and value error <= 4 % (at half a line off the grid); rectangular window, frequency
     error <= 0.17 line spacing. Known answer: Hann amplitude spectrum (10 s at 100 Hz)
-    of a unit sine at 5.03 Hz gives 5.0311 Hz and 1.004.
+    of a unit sine at 5.03 Hz (phase 0.3 rad) gives 5.0316 Hz and 1.015.
     """
     f = _as_signal(frequency_hz, "frequency_hz", min_length=1)
     v = _as_signal(values, "values", min_length=1)

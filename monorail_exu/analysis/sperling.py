@@ -101,7 +101,8 @@ def sperling_weight_function(frequency_hz, direction="vertical"):
     -------
     float or ndarray
         F(f)/f in 1/Hz. Known answer: the vertical maximum is at 5.9 Hz,
-        400 / 5.9^3 = 1.948 1/Hz (lateral: at 5.4 Hz, 650 / 5.4^3 = 4.128 1/Hz).
+        400 / 5.9^3 = 1.948 1/Hz. Laterally F jumps down at 5.4 Hz, so F/f approaches its
+        supremum 0.8 * 5.4 = 4.32 1/Hz from below and is 650 / 5.4^3 = 4.128 at 5.4 Hz.
     """
     f = _frequencies(frequency_hz, strictly_positive=True)
     return _scalar_or_array(np.asarray(sperling_weighting(f, direction)) / f)
@@ -202,7 +203,9 @@ def sperling_index(acc, fs, direction="vertical", segment_s=5.0, method="spectra
         Evaluated band in Hz (standard practice 0.5-40 Hz); ``fmax`` <= fs/2.
     window : {"boxcar", "hann"}
         Segment window (amplitude-corrected for the spectral method, energy-corrected for
-        the filter method).
+        the filter method). Note that with "hann" a sine at a line frequency also shows
+        half its amplitude on both neighbour lines, raising spectral W by about
+        1.25^0.1 = 2.3 %; GB 5599 practice is the rectangular window.
 
     Returns
     -------
