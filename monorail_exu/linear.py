@@ -132,3 +132,46 @@ def _unique_label(label: str, used: set[str]) -> str:
             label = f"{label}_{k}"
     used.add(label)
     return label
+
+
+def input_matrices(model: Model) -> tuple[np.ndarray, np.ndarray]:
+    """Generalized force per unit surface input under each tyre, in system coordinates.
+
+    Returns
+    -------
+    B, Bd : ndarray, shape (n, n_tyres)
+        Force per m of surface displacement and per m/s of its rate along each tyre's
+        outward normal (tyre order of ``model.tyres.names``), linearized about static
+        equilibrium: M q'' + C q' + K q = B u + Bd u'.
+    """
+    n = model.mbs.systemData.ODE2Size()
+    b, bd = model.tyres.input_matrices()
+    B = np.zeros((n, model.tyres.n))
+    Bd = np.zeros((n, model.tyres.n))
+    B[model.tyre_coordinates] = b
+    Bd[model.tyre_coordinates] = bd
+    return B, Bd
+
+
+def sensor_matrix(model: Model, sensor: str) -> np.ndarray:
+    """Displacement (x, y, z) of a sensor point per system coordinate, shape (3, n).
+
+    Small-rotation rigid-body kinematics: u_p = u + theta x r, with r the sensor's
+    arm from its body's centre of gravity. Accelerations follow as -omega^2 times it.
+    """
+    from .layout import bogie_cogs, carbody_cog, sensor_body
+
+    mbs = model.mbs
+    n = mbs.systemData.ODE2Size()
+    body, b = sensor_body(sensor)
+    if body == "carbody":
+        node, cog = model.body_nodes["carbody"], carbody_cog(model.vehicle)
+    else:
+        node, cog = model.body_nodes["bogies"][b], bogie_cogs(model.vehicle)[b]
+    r = np.asarray(model.vehicle.sensors[sensor]) - cog
+    start = mbs.GetNodeODE2Index(node)
+    out = np.zeros((3, n))
+    out[:, start:start + 3] = np.eye(3)
+    # theta x r = -r x theta: the skew matrix of -r
+    out[:, start + 3:start + 6] = -np.array([[0, -r[2], r[1]], [r[2], 0, -r[0]], [-r[1], r[0], 0]])
+    return out

@@ -45,3 +45,40 @@ def run_metrics(response: Response) -> dict:
         ay = response.channels.get(f"carbody_{place}_y")
         comfort[f"carbody_{place}"] = float(en12299_mean_comfort(ax, ay, az, fs))
     return {"channels": channels, "en12299_nmv": comfort}
+
+
+#: Channels summarised in study tables, and the metrics per channel.
+STUDY_CHANNELS = ("carbody_front_z", "carbody_centre_z", "carbody_rear_z", "bogie_front_z", "bogie_rear_z",
+                  "carbody_front_y", "carbody_rear_y")
+
+
+def oor_frequency_hz(speed_kmh: float, rolling_circumference_m: float, order: int = 1) -> float:
+    """Wheel out-of-round frequency n v / C, Hz."""
+    return order * speed_kmh / 3.6 / rolling_circumference_m
+
+
+def flat_metrics(response: Response, rolling_circumference_m: float) -> dict:
+    """One flat row of metrics of a run (the columns of ``study.csv``).
+
+    Keys: ``rolling_circumference_m``, ``oor_frequency_hz`` (v / C), and per channel
+    of :data:`STUDY_CHANNELS` present: ``<channel>.rms`` (m/s^2),
+    ``<channel>.oor_amplitude`` (m/s^2, the line at v / C), and for car-body
+    channels ``<channel>.sperling`` (GB 5599, 5 s segments; vertical for z, lateral
+    for y). The linear frequency-domain path returns the same keys.
+    """
+    from .analysis.lines import line_amplitude
+
+    fs = response.sample_rate_hz
+    f_oor = oor_frequency_hz(response.speed_kmh, rolling_circumference_m)
+    row = {"rolling_circumference_m": rolling_circumference_m, "oor_frequency_hz": f_oor}
+    for name in STUDY_CHANNELS:
+        if name not in response.channels:
+            continue
+        x = np.asarray(response.channels[name])
+        row[f"{name}.rms"] = float(np.sqrt(np.mean((x - x.mean()) ** 2)))
+        row[f"{name}.oor_amplitude"] = line_amplitude(x, fs, f_oor)
+        if name.startswith("carbody_"):
+            direction = "vertical" if name.endswith("_z") else "lateral"
+            row[f"{name}.sperling"] = float(sperling_index(x, fs, direction=direction, segment_s=5.0,
+                                                           fmax=min(40.0, fs / 2)))
+    return row

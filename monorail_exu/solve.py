@@ -63,8 +63,8 @@ def simulation_settings(settings: SolverSettings, end_time: float) -> exu.Simula
     ss.solution.file.write = False
     ss.solution.sensors.writePeriod = settings.step_s
     ss.linearSolver.solverType = exu.LinearSolverType.EXUdense
-    ss.displayComputationTime = False
-    ss.displayStatistics = False
+    ss.show.computationTime = False
+    ss.show.statistics = False
     return ss
 
 
