@@ -14,6 +14,7 @@ from .comfort import (
     weighting_filter,
     weighting_magnitude,
 )
+from .lines import line_amplitude
 from .plots import plot_amplitude_spectrum, plot_psd, plot_sperling_weighting, plot_stft
 from .spectra import (
     Spectrum,
@@ -34,6 +35,7 @@ from .sperling import (
 )
 
 __all__ = [
+    "line_amplitude",
     "Spectrum",
     "WEIGHTINGS",
     "amplitude_spectrum",
