@@ -196,9 +196,20 @@ def build_model(vehicle: Vehicle, speed_kmh: float, inputs: TyreInputs, harmonic
 
 
 def _make_pre_step(model: Model):
-    """The once-per-step update of the tyre element's force vector."""
+    """The once-per-step update of the tyre element's force vector.
+
+    Exudyn calls the pre-step with t = t_{n+1} while the state is still at t_n. The
+    exact contact law is evaluated at the end-of-step state predicted by a Taylor step,
+    q* = q + h q' + h^2/2 q'', q*' = q' + h q'', with the inputs at t_{n+1}; the force
+    vector is Q(q*, q*', u) + K q* + C q*', so that with the implicit -K q - C q' the
+    tyre forces are exact in the linear regime and their nonlinear part is off only by
+    the predictor's O(h^3) error (kinks such as lift-off fall at the right time).
+    """
     mbs, tyres, obj = model.mbs, model.tyres, model.tyre_object
-    ltg, K, C, inputs = model.tyre_coordinates, model.K_lin, model.C_lin, model.inputs
+    K, C, inputs = model.K_lin, model.C_lin, model.inputs
+    ltg = model.tyre_coordinates
+    if np.array_equal(ltg, np.arange(ltg[0], ltg[0] + len(ltg))):
+        ltg = slice(int(ltg[0]), int(ltg[0]) + len(ltg))
     sd = mbs.systemData
     set_parameter = mbs.SetObjectParameter
     n_t = len(inputs.time)
@@ -211,25 +222,36 @@ def _make_pre_step(model: Model):
     normal_force, deflection = model.normal_force, model.deflection
     step = inputs.step
     next_report = [1.0]
+    # the state is at the end of the previous call's step, unless that step was
+    # rejected and is now retried with a smaller one (t not beyond the last call)
+    calls = {"t": 0.0, "t_state": 0.0}
+    if normal_force is not None:
+        zero = np.zeros(tyres.n_q)
+        f_n0, _, _, delta0 = tyres.contact_forces(zero, zero, *inputs.at(0.0))
+        normal_force[0], deflection[0] = f_n0, delta0
 
     def pre_step(mbs_, t):
+        t_n = calls["t"] if t > calls["t"] else calls["t_state"]
+        calls["t"], calls["t_state"] = t, t_n
+        h = t - t_n
         q = sd.GetODE2Coordinates()[ltg]
         qd = sd.GetODE2Coordinates_t()[ltg]
+        qdd = sd.GetODE2Coordinates_tt()[ltg]
+        q = q + h * qd + (0.5 * h * h) * qdd
+        qd = qd + h * qdd
         u, ud = inputs.at(t)
-        dR = dRd = None
         if harmonics:
-            psi, psid = q[spin_slice], qd[spin_slice]
             w, wd = ramp(np.array([t]), model.ramp_s)
-            r, rt = harmonic_sum(harmonics, n_driving, speed * t / r_roll + psi)
-            dR = np.zeros(tyres.n)
-            dRd = np.zeros(tyres.n)
-            dR[driving] = w[0] * r
-            dRd[driving] = wd[0] * r + w[0] * rt * (speed / r_roll + psid)
-        f_n, f_s, f_x, delta = tyres.contact_forces(q, qd, u, ud, dR, dRd)
-        fv = tyres.generalized_forces(f_n, f_s, f_x) + K @ q + C @ qd
-        set_parameter(obj, "forceVector", fv)
+            psid = qd[spin_slice]
+            r, rt = harmonic_sum(harmonics, n_driving, speed * t / r_roll + q[spin_slice])
+            u = u.copy()
+            ud = ud.copy()
+            u[driving] += w[0] * r
+            ud[driving] += wd[0] * r + w[0] * rt * (speed / r_roll + psid)
+        f_n, f_s, f_x, delta = tyres.contact_forces(q, qd, u, ud)
+        set_parameter(obj, "forceVector", tyres.generalized_forces(f_n, f_s, f_x) + K @ q + C @ qd)
         if normal_force is not None:
-            i = int(round(t / step)) - 1
+            i = int(round(t / step))
             if 0 <= i < n_t:
                 normal_force[i] = f_n
                 deflection[i] = delta

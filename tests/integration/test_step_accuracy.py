@@ -1,4 +1,6 @@
-"""The default time step keeps amplitudes within 1 % up to 20 Hz against a 0.25 ms reference."""
+"""The default time step keeps amplitudes within 1 % up to 20 Hz against a 0.25 ms reference,
+on the main case (6 mm out-of-round: the Fiala guide-tyre forces are nonlinear enough
+there to put a visible third harmonic at 16.8 Hz)."""
 import numpy as np
 import pytest
 
@@ -10,8 +12,7 @@ from tests.conftest import CASES, short
 
 @pytest.fixture(scope="module")
 def pair():
-    changes = short({"wheels.out_of_round": [{"tyres": "all", "amplitude_mm": 2.0}], "run.sample_rate_hz": 400.0},
-                    duration=10.0, run_in=6.0)
+    changes = short({"run.sample_rate_hz": 400.0}, duration=10.0, run_in=6.0)
     default = load_case(CASES / "chongqing_oor.yaml", changes)
     reference = default.with_overrides({"solver.step_s": 0.00025})
     assert default.solver.step_s == 0.002
