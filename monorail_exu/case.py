@@ -37,6 +37,8 @@ class TrackSection(Strict):
     profile_csv: str | None = Field(None, description="measured vertical profile (position_m, elevation_m)")
     start_position_m: float = Field(0.0, description="track position of the car centre at t = 0, m")
     shaker: ShakerSection | None = Field(None, description="test-rig multi-sine input instead of a track")
+    beam_span: BeamSpanSection | None = Field(None, description="periodic sag between piers")
+    local_defects: list[LocalDefect] = Field(default_factory=list, description="localised dips")
 
     @field_validator("wavelength_band_m")
     @classmethod
@@ -51,6 +53,21 @@ class ShakerSection(Strict):
 
     frequencies_hz: Annotated[list[Positive], Field(min_length=1)]
     amplitude_mm: Positive = Field(0.2, description="displacement amplitude of each sine, mm")
+
+
+class BeamSpanSection(Strict):
+    """Periodic sag of the beam between piers (vertical, both running surfaces)."""
+
+    span_m: Positive = Field(22.0, description="distance between piers, m")
+    amplitude_mm: NonNegative = Field(2.0, description="sag at mid-span, mm")
+
+
+class LocalDefect(Strict):
+    """A localised dip of the running surfaces (raised cosine)."""
+
+    position_m: float = Field(description="track position of its centre, m")
+    depth_mm: float = Field(description="depth, mm (negative: a bump)")
+    length_m: Positive = Field(1.0, description="length, m")
 
 
 class WheelDefect(Strict):
@@ -68,6 +85,8 @@ class WheelsSection(Strict):
     method: Literal["equivalent_irregularity", "radius_deviation"] = "equivalent_irregularity"
     seed: int = Field(0, ge=0, description="seed of random phases")
     out_of_round: list[WheelDefect] = Field(default_factory=list)
+    radius_offset_mm: dict[str, float] = Field(default_factory=dict,
+                                               description="driving tyre name -> change of its radius, mm (negative: worn)")
 
 
 class RunSection(Strict):
@@ -164,6 +183,12 @@ class Case:
         tyre_names = {"all", "bogie_front", "bogie_rear", "axle_front_1", "axle_front_2", "axle_rear_1", "axle_rear_2"}
         from .layout import tyre_layout
         tyre_names |= {t.name for t in tyre_layout(self.vehicle) if t.kind == "driving"}
+        for name, value in self.wheels.radius_offset_mm.items():
+            if name not in tyre_names or not name.startswith("driving_"):
+                problems.append(f"{src}: wheels.radius_offset_mm.{name}: not a driving tyre "
+                                "(driving_<front|rear>_<1|2>_<left|right>)")
+            elif abs(value) > 50:
+                problems.append(f"{src}: wheels.radius_offset_mm.{name}: {value:g} mm is more than 50 mm")
         for i, d in enumerate(self.wheels.out_of_round):
             for t in [d.tyres] if isinstance(d.tyres, str) else d.tyres:
                 if t not in tyre_names:

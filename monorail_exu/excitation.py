@@ -57,7 +57,7 @@ class TyreInputs:
 def tabulate_inputs(tyres, speed: float, time: np.ndarray, step: float, surfaces=None,
                     x_start: float = 0.0, ramp_s: float = 0.0,
                     harmonics: list[Harmonic] = (), equivalent_irregularity: bool = True,
-                    shaker: tuple[list[float], float] | None = None) -> TyreInputs:
+                    shaker: tuple[list[float], float] | None = None, beam=None) -> TyreInputs:
     """Surface inputs of every tyre on the time grid.
 
     Parameters
@@ -77,6 +77,9 @@ def tabulate_inputs(tyres, speed: float, time: np.ndarray, step: float, surfaces
     shaker : (frequencies_hz, amplitude), optional
         Test-rig input: u = amplitude * sum_k sin(2 pi f_k t) (m) under every driving
         tyre, in phase, faded in like the other inputs.
+    beam : callable, optional
+        x -> (z, slope) of deterministic beam features (span sag, local defects, see
+        :mod:`monorail_exu.beam`) added under every driving tyre.
     """
     n = len(tyres)
     u = np.zeros((len(time), n))
@@ -88,6 +91,12 @@ def tabulate_inputs(tyres, speed: float, time: np.ndarray, step: float, surfaces
             z, slope = surfaces.displacement(t.surface, x)
             u[:, i] = w * z
             ud[:, i] = wd * z + w * speed * slope
+    if beam is not None:
+        for i, t in enumerate(tyres):
+            if t.spin_index >= 0:
+                z, slope = beam(x_start + speed * time + t.contact[0])
+                u[:, i] += w * z
+                ud[:, i] += wd * z + w * speed * slope
     if equivalent_irregularity and harmonics:
         driving = [t for t in tyres if t.spin_index >= 0]
         r_roll = np.array([t.rolling_radius for t in driving])

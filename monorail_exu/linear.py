@@ -68,6 +68,8 @@ def coordinate_labels(model: Model) -> list[str]:
     start = mbs.GetNodeODE2Index(model.body_nodes["spin"])
     for k in range(model.tyres.n_spin):
         labels[start + k] = f"spin_{k}"
+    if model.bending is not None:
+        labels[mbs.GetNodeODE2Index(model.bending["node"])] = "carbody_bending"
     return labels
 
 
@@ -174,4 +176,6 @@ def sensor_matrix(model: Model, sensor: str) -> np.ndarray:
     out[:, start:start + 3] = np.eye(3)
     # theta x r = -r x theta: the skew matrix of -r
     out[:, start + 3:start + 6] = -np.array([[0, -r[2], r[1]], [r[2], 0, -r[0]], [-r[1], r[0], 0]])
+    if model.bending is not None and sensor in model.bending["shape"]:
+        out[2, mbs.GetNodeODE2Index(model.bending["node"])] = model.bending["shape"][sensor]
     return out

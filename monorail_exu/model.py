@@ -25,7 +25,8 @@ import numpy as np
 import exudyn as exu
 from exudyn.itemInterface import (LoadMassProportional, MarkerBodyMass, MarkerBodyPosition,
                                   NodeGenericODE2, NodeRigidBodyRxyz, ObjectConnectorCartesianSpringDamper,
-                                  ObjectGenericODE2, ObjectGround, ObjectRigidBody, SensorBody, SensorObject)
+                                  ObjectGenericODE2, ObjectGround, ObjectRigidBody, SensorBody, SensorNode,
+                                  SensorObject)
 
 from .excitation import TyreInputs, ramp
 from .layout import (air_spring_points, bogie_cogs, carbody_cog, sensor_body, traction_link_points,
@@ -67,6 +68,7 @@ class Model:
     sensors: dict
     spring_sensors: dict
     body_nodes: dict
+    bending: dict | None = None   # node, sensor, shape {sensor: phi} of the car-body bending mode
     harmonics: list = field(default_factory=list)
     radius_deviation: bool = False
     ramp_s: float = 0.0
@@ -100,7 +102,8 @@ def _spring(mbs, body0, pos0, body1, pos1, point, stiffness, damping, offset=(0.
 
 
 def build_model(vehicle: Vehicle, speed_kmh: float, inputs: TyreInputs, harmonics: list[Harmonic] = (),
-                radius_deviation: bool = False, ramp_s: float = 0.0, record_forces: bool = True) -> Model:
+                radius_deviation: bool = False, ramp_s: float = 0.0, record_forces: bool = True,
+                tyre_specs=None) -> Model:
     """Build and assemble the vehicle at one speed, in static equilibrium.
 
     Parameters
@@ -115,6 +118,9 @@ def build_model(vehicle: Vehicle, speed_kmh: float, inputs: TyreInputs, harmonic
         (method 2; method 1 is already part of ``inputs``).
     ramp_s : float
         Fade-in of the radius deviation, s (the same as the inputs').
+    tyre_specs : list of TyreSpec, optional
+        The tyres (default :func:`~monorail_exu.layout.tyre_layout`); pass them to give
+        single tyres another radius (a worn tyre).
     """
     speed = speed_kmh / 3.6
     g = vehicle.gravity
@@ -157,7 +163,7 @@ def build_model(vehicle: Vehicle, speed_kmh: float, inputs: TyreInputs, harmonic
     ground = mbs.AddObject(ObjectGround(referencePosition=[0.0, 0.0, 0.0]))
     _spring(mbs, ground, np.zeros(3), oC, c_pos, c_pos, (vehicle.total_mass * w_r**2, 0.0, 0.0), (0.0, 0.0, 0.0))
 
-    specs = tyre_layout(vehicle)
+    specs = tyre_specs if tyre_specs is not None else tyre_layout(vehicle)
     tyres = RollingTyreSet(specs, n_bogies=len(b_pos), cog=b_pos, speed=speed)
     nS = mbs.AddNode(NodeGenericODE2(referenceCoordinates=[0.0] * tyres.n_spin,
                                      initialCoordinates=[0.0] * tyres.n_spin,
@@ -176,6 +182,8 @@ def build_model(vehicle: Vehicle, speed_kmh: float, inputs: TyreInputs, harmonic
                                          stiffnessMatrix=K_lin + K_restraint, dampingMatrix=C_lin,
                                          forceVector=list(f0)))
 
+    bending = _add_bending_mode(mbs, vehicle, nC, bogie_nodes) if cb.bending.enabled else None
+
     sensors = {}
     for name, position in vehicle.sensors.items():
         body, b = sensor_body(name)
@@ -187,12 +195,60 @@ def build_model(vehicle: Vehicle, speed_kmh: float, inputs: TyreInputs, harmonic
     mbs.Assemble()
     ltg = np.array(mbs.systemData.GetObjectLTGODE2(oT), dtype=int)
     model = Model(SC, mbs, vehicle, speed, tyres, oT, ltg, K_lin, C_lin, inputs, sensors, spring_sensors,
-                  {"carbody": nC, "bogies": bogie_nodes, "spin": nS}, list(harmonics), radius_deviation, ramp_s)
+                  {"carbody": nC, "bogies": bogie_nodes, "spin": nS}, bending, list(harmonics),
+                  radius_deviation, ramp_s)
     if record_forces:
         model.normal_force = np.zeros((len(inputs.time), tyres.n))
         model.deflection = np.zeros((len(inputs.time), tyres.n))
     mbs.SetPreStepUserFunction(_make_pre_step(model))
     return model
+
+
+def _vertical_row(point: np.ndarray, cog: np.ndarray) -> np.ndarray:
+    """Vertical displacement of a body point per (x, y, z, rx, ry, rz): z + (theta x r).z."""
+    r = point - cog
+    return np.array([0.0, 0.0, 1.0, r[1], -r[0], 0.0])
+
+
+def _add_bending_mode(mbs, vehicle: Vehicle, carbody_node, bogie_nodes) -> dict:
+    """The car body's first vertical bending mode as one modal coordinate.
+
+    The air springs act on the flexible car body at phi(x_i): their vertical stiffness
+    and damping couple the modal coordinate to car body and bogies. These terms are
+    linear in the coordinates and enter as constant matrices of an ObjectGenericODE2
+    (on top of the rigid-body spring-dampers). The mode is taken about static
+    equilibrium (its static deflection is not modelled).
+    """
+    from .bending import modal_mass, mode_shape
+
+    cb, a = vehicle.car_body, vehicle.air_spring
+    m = cb.bending.modal_mass or modal_mass(cb.mass, cb.length)
+    w = 2 * np.pi * cb.bending.frequency_hz
+    node = mbs.AddNode(NodeGenericODE2(referenceCoordinates=[0.0], initialCoordinates=[0.0],
+                                       initialCoordinates_t=[0.0], numberOfODE2Coordinates=1))
+    n_b = len(bogie_nodes)
+    n = 6 + 6 * n_b + 1
+    K = np.zeros((n, n))
+    C = np.zeros((n, n))
+    M = np.zeros((n, n))
+    M[-1, -1], K[-1, -1], C[-1, -1] = m, m * w * w, 2 * cb.bending.damping_ratio * m * w
+    c_pos, b_pos = carbody_cog(vehicle), bogie_cogs(vehicle)
+    for b, point in air_spring_points(vehicle):
+        row = np.zeros(n)   # compression of the spring from rigid motion: z_bogie - z_carbody
+        row[6 + 6 * b:12 + 6 * b] = _vertical_row(point, b_pos[b])
+        row[0:6] -= _vertical_row(point, c_pos)
+        phi = float(mode_shape(point[0], cb.length))
+        for mat, coef in ((K, a.vertical_stiffness), (C, a.vertical_damping)):
+            mat[-1, -1] += coef * phi * phi
+            mat[:-1, -1] -= coef * phi * row[:-1]
+            mat[-1, :-1] -= coef * phi * row[:-1]
+    mbs.AddObject(ObjectGenericODE2(nodeNumbers=[carbody_node, *bogie_nodes, node], massMatrix=M,
+                                    stiffnessMatrix=K, dampingMatrix=C, forceVector=[0.0] * n))
+    sensor = mbs.AddSensor(SensorNode(nodeNumber=node, outputVariableType=exu.OutputVariableType.Coordinates_tt,
+                                      storeInternal=True, writeToFile=False))
+    shape = {name: float(mode_shape(pos[0], cb.length)) for name, pos in vehicle.sensors.items()
+             if name.startswith("carbody")}
+    return {"node": node, "sensor": sensor, "shape": shape, "modal_mass": m}
 
 
 def _make_pre_step(model: Model):

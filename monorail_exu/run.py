@@ -14,6 +14,7 @@ import numpy as np
 from tqdm.auto import tqdm
 
 from .case import Case
+from .beam import beam_features
 from .excitation import tabulate_inputs
 from .layout import tyre_layout
 from .measurement import write_measurement
@@ -105,6 +106,21 @@ def track_surfaces_for(case: Case, speed: float, total_s: float):
                                 start_m=start, profile=profile)
 
 
+def case_tyres(case: Case):
+    """The vehicle's tyres with the case's per-tyre radius offsets (worn tyres).
+
+    A worn tyre keeps its share of the static load (the model does not redistribute
+    it); it rolls on its own smaller loaded radius, so its out-of-round line sits at a
+    higher frequency than its neighbours'.
+    """
+    tyres = tyre_layout(case.vehicle)
+    for t in tyres:
+        offset = case.wheels.radius_offset_mm.get(t.name)
+        if offset:
+            t.radius += offset * 1e-3
+    return tyres
+
+
 def ramp_duration(case: Case) -> float:
     """Fade-in of all inputs, s: half the run-in, at most 2 s."""
     return min(case.run.run_in_s / 2.0, 2.0)
@@ -128,7 +144,7 @@ def simulate_run(case: Case, speed_kmh: float, progress=None) -> RunResult:
     total = run.run_in_s + run.duration_s + TAIL_S
     n_steps = int(round(total / settings.step_s))
     time = np.arange(n_steps + 1) * settings.step_s
-    tyres = tyre_layout(vehicle)
+    tyres = case_tyres(case)
     driving_names = [t.name for t in tyres if t.kind == "driving"]
     harmonics = resolve_harmonics(case.wheels, driving_names)
     method1 = case.wheels.method == "equivalent_irregularity"
@@ -138,15 +154,17 @@ def simulate_run(case: Case, speed_kmh: float, progress=None) -> RunResult:
         tyres, speed, time, settings.step_s, track_surfaces_for(case, speed, total),
         x_start=case.track.start_position_m, ramp_s=ramp_s, harmonics=harmonics,
         equivalent_irregularity=method1,
-        shaker=(shaker.frequencies_hz, shaker.amplitude_mm * 1e-3) if shaker else None)
+        shaker=(shaker.frequencies_hz, shaker.amplitude_mm * 1e-3) if shaker else None,
+        beam=beam_features(case.track))
     model = build_model(vehicle, speed_kmh, inputs, harmonics=harmonics, radius_deviation=not method1,
-                        ramp_s=ramp_s)
+                        ramp_s=ramp_s, tyre_specs=tyres)
     model.progress = progress
     log.info("%s: %g km/h, %d steps of %g s", case.name, speed_kmh, n_steps, settings.step_s)
     solution = solve(model, settings, n_steps * settings.step_s)
     circumference = float(np.mean(model.rolling_circumference))
     name = run_file_name(speed_kmh)
     metadata = {"rolling_circumference_m": circumference,
+                "rolling_circumferences_m": [float(c) for c in model.rolling_circumference],
                 "start_position_m": case.track.start_position_m + speed * run.run_in_s}
     response = to_response(solution, speed_kmh, run.sample_rate_hz, run.run_in_s, run.duration_s, name, metadata)
     forces, liftoff = _forces_at_output(model, solution, run.sample_rate_hz, run.run_in_s, run.duration_s)

@@ -98,6 +98,11 @@ def solve(model: Model, settings: SolverSettings, end_time: float) -> Solution:
         data = np.asarray(mbs.GetSensorStoredData(s))
         time = data[:, 0]
         acc[name] = data[:, 1:4]
+    if model.bending is not None:
+        eta_dd = np.asarray(mbs.GetSensorStoredData(model.bending["sensor"]))[:, 1]
+        for name, phi in model.bending["shape"].items():
+            acc[name] = acc[name].copy()
+            acc[name][:, 2] += phi * eta_dd
     springs = {name: np.asarray(mbs.GetSensorStoredData(s))[:, 1:4] for name, s in model.spring_sensors.items()}
     return Solution(time, acc, springs, model.normal_force, model.deflection, wall, reached)
 

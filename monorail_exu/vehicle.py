@@ -35,11 +35,16 @@ def _friction(value):
 
 
 class Bending(Strict):
-    """First vertical bending mode of the car body (free-free uniform beam shape)."""
+    """First vertical bending mode of the car body (free-free uniform beam shape).
+
+    ``modal_mass`` (kg, optional; default: a quarter of the car-body mass, the uniform
+    beam's modal mass with the mode normalised to 1 at the car ends).
+    """
 
     enabled: bool = False
     frequency_hz: Positive = 9.0
     damping_ratio: NonNegative = 0.02
+    modal_mass: Positive | None = None
 
 
 class CarBody(Strict):
