@@ -5,17 +5,19 @@ import numpy as np
 
 from .case import Case
 from .excitation import tabulate_inputs
-from .layout import tyre_layout
 from .linear import LinearModel, Mode, linearize, modes
 from .model import build_model
 
 
 def static_model(case: Case, speed_kmh: float):
     """The case's vehicle built at one speed without excitation (static equilibrium)."""
+    from .run import case_tyres
+
     step = case.solver.step_s
     time = np.arange(3) * step
-    inputs = tabulate_inputs(tyre_layout(case.vehicle), speed_kmh / 3.6, time, step)
-    return build_model(case.vehicle, speed_kmh, inputs, record_forces=False)
+    tyres = case_tyres(case)
+    inputs = tabulate_inputs(tyres, speed_kmh / 3.6, time, step)
+    return build_model(case.vehicle, speed_kmh, inputs, record_forces=False, tyre_specs=tyres)
 
 
 def case_linear_model(case: Case, speed_kmh: float) -> LinearModel:
