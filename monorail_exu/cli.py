@@ -88,6 +88,10 @@ def build_parser() -> argparse.ArgumentParser:
     v = sub.add_parser("validate", help="check any file the project reads (dispatched on format:)")
     v.add_argument("file")
     v.set_defaults(func=cmd_validate)
+
+    from .reproduce import add_reproduce_parser
+
+    add_reproduce_parser(sub)
     return p
 
 

@@ -1,0 +1,54 @@
+"""``monorail-exu reproduce --quick`` writes every figure and table (into a temporary folder)."""
+import csv
+
+import pytest
+import yaml
+
+from monorail_exu.cli import main
+from monorail_exu.measurement import read_measurement
+from monorail_exu.reproduce import OOR_CASE
+from tests.conftest import CASES
+
+FIGURES = [f"fig{n:02d}.png" for n in (2, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14)]
+TABLES = ["table2_sperling.csv", "table3_wavelength.csv", "table4_frequency.csv", "table5_parameters.csv",
+          "fig10_eccentricity.csv", "fig14_scaling.csv", "fig02_irregularity.csv"]
+
+
+def test_reproduction_case_is_the_main_case_file():
+    assert yaml.safe_load((CASES / "chongqing_oor.yaml").read_text()) == OOR_CASE
+
+
+@pytest.fixture(scope="module")
+def paper(tmp_path_factory):
+    out = tmp_path_factory.mktemp("paper") / "paper"
+    assert main(["reproduce", "--quick", "--out", str(out)]) == 0
+    return out
+
+
+def rows(path):
+    with open(path) as fh:
+        return list(csv.DictReader(fh))
+
+
+def test_every_figure_and_table(paper):
+    for name in FIGURES + TABLES + ["README.md"]:
+        assert (paper / name).stat().st_size > 0, name
+    assert len(read_measurement(paper / "field_test").runs) == 4
+
+
+def test_table3_wavelength_is_the_rolling_circumference(paper):
+    t3 = rows(paper / "table3_wavelength.csv")
+    assert [r.keys() for r in t3][0] == {"speed_kmh", "frequency_hz", "wavelength_m"}
+    for r in t3:
+        assert float(r["wavelength_m"]) == pytest.approx(2.9745, rel=0.01)
+
+
+def test_table2_has_grades_and_fig14_every_variant(paper):
+    t2 = rows(paper / "table2_sperling.csv")
+    assert len(t2) == 16 and {r["grade"] for r in t2} <= {"excellent", "good", "qualified", "not acceptable"}
+    f14 = rows(paper / "fig14_scaling.csv")
+    assert len(f14) == 3 * 10 * 4
+    heavy = [r for r in f14 if r["parameter"] == "car_body.mass" and float(r["factor"]) == 2.0]
+    assert all(float(r["rolling_circumference_m"]) < 2.9745 for r in heavy)
+    readme = (paper / "README.md").read_text()
+    assert "synthetic field test" in readme and "Fig. 14" in readme
