@@ -64,6 +64,15 @@ def cmd_validate(args) -> int:
     return 0
 
 
+def cmd_schema(args) -> int:
+    from .case import CaseModel
+    from .vehicle import Vehicle
+
+    models = {"case": CaseModel, "vehicle": Vehicle}
+    print(json.dumps(models[args.kind].model_json_schema(by_alias=True), indent=2))
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="monorail-exu", description="Straddle-type monorail vehicle dynamics on Exudyn")
     p.add_argument("--debug", action="store_true", help="show tracebacks and debug logging")
@@ -88,6 +97,10 @@ def build_parser() -> argparse.ArgumentParser:
     v = sub.add_parser("validate", help="check any file the project reads (dispatched on format:)")
     v.add_argument("file")
     v.set_defaults(func=cmd_validate)
+
+    sc = sub.add_parser("schema", help="print the JSON Schema of a file kind (for editors that validate YAML)")
+    sc.add_argument("kind", choices=["case", "vehicle"])
+    sc.set_defaults(func=cmd_schema)
 
     from .reproduce import add_reproduce_parser
 

@@ -100,31 +100,31 @@ class DrivingTyre(Strict):
     _check_friction = field_validator("friction")(classmethod(lambda cls, v: _friction(v)))
 
 
-class GuideTyre(Strict):
+class SideTyre(Strict):
+    """A tyre pressing on a side of the beam (vertical axis): guide or stabilizing."""
+
+    depth: float
+    radius: Positive
+    radial_stiffness: Positive
+    radial_damping: NonNegative
+    preload: NonNegative
+    cornering_stiffness: NonNegative
+    friction: tuple[Positive, Positive]
+
+    _check_friction = field_validator("friction")(classmethod(lambda cls, v: _friction(v)))
+
+
+class GuideTyre(SideTyre):
+    """Guide tyres on the upper sides of the beam, two each side."""
+
     per_bogie: Literal[4] = 4
     wheelbase: Positive
-    depth: float
-    radius: Positive
-    radial_stiffness: Positive
-    radial_damping: NonNegative
-    preload: NonNegative
-    cornering_stiffness: NonNegative
-    friction: tuple[Positive, Positive]
-
-    _check_friction = field_validator("friction")(classmethod(lambda cls, v: _friction(v)))
 
 
-class StabilizingTyre(Strict):
+class StabilizingTyre(SideTyre):
+    """Stabilizing tyres on the lower sides of the beam, one each side at the bogie centre."""
+
     per_bogie: Literal[2] = 2
-    depth: float
-    radius: Positive
-    radial_stiffness: Positive
-    radial_damping: NonNegative
-    preload: NonNegative
-    cornering_stiffness: NonNegative
-    friction: tuple[Positive, Positive]
-
-    _check_friction = field_validator("friction")(classmethod(lambda cls, v: _friction(v)))
 
 
 class TrackBeam(Strict):
