@@ -103,8 +103,10 @@ def build_parser() -> argparse.ArgumentParser:
     sc.set_defaults(func=cmd_schema)
 
     from .reproduce import add_reproduce_parser
+    from .synth import add_synth_parser
 
     add_reproduce_parser(sub)
+    add_synth_parser(sub)
     return p
 
 

@@ -1,0 +1,833 @@
+"""Synthetic field tests: measured data sets made by the project's own model.
+
+``monorail-exu synth --effect EFFECT [parameters] --speeds 40,50,60 --out DATASET``
+simulates the baseline car with one known effect added (the effect catalogue of
+``docs/diagnosis-output.md``) and writes the runs in the measured-data format
+(``monorail-measurement/1``), so that a diagnosis can be checked against a known
+answer, the *truth*.
+
+A field test is unkind; so is the generator, reproducibly from one ``seed``:
+
+- its own track: a track seed drawn from ``seed`` (never the baseline's seed 1) and a
+  track amplitude factor drawn uniformly in [0.7, 1.4] (``track_scale``);
+- the car is not the data sheet: a uniform random scatter of +-``scatter`` (3 %) on
+  :data:`SCATTER_KEYS` (car-body and bogie mass, air-spring and driving-tyre
+  vertical stiffness and damping);
+- every channel carries white Gaussian sensor noise of one-sided density
+  ``noise_density`` ((m/s^2)^2/Hz; by default :data:`NOISE_DENSITY`: 2e-5 on the
+  car body, 2e-4 on the bogies, so the car-body noise floor dominates above ~10 Hz);
+- optionally worn tyres (``worn_mm``), a subset of the channels, another sampling
+  rate, other record lengths, a single run.
+
+Random streams (all from ``numpy.random.SeedSequence(seed, spawn_key=...)``): ``(0,)``
+track seed and track scale, ``(1,)`` parameter scatter, ``(2, k)`` the k-th draw of
+the tyre phases, ``(3, speed in m/h, channel index)`` the sensor noise of one channel
+of one run (so a run's noise does not depend on which other runs are made).
+
+The truth (:attr:`SynthResult.truth`) is never written into the data set; the
+command line writes it only to an explicit ``--truth FILE`` outside the data set.
+
+Wheel out-of-round phases
+-------------------------
+The catalogue reports a bogie's runout as its **in-phase equivalent**
+``|sum_j e_j exp(i phi_j)| / n`` over the bogie's n driving tyres. By default every
+affected tyre gets its own angular phase ``phi_j``, uniform in [0, 2 pi) and
+independent of the others (also between the axles); ``in_phase`` sets them all to 0.
+The phases are drawn first; then the per-tyre amplitude e (the same for the affected
+tyres of one bogie) is chosen so that the bogie's in-phase equivalent is exactly the
+requested value: ``e = requested * n / |sum_j exp(i phi_j)|``. If the phases of a
+bogie nearly cancel (``|mean_j exp(i phi_j)| < 0.3`` over its affected tyres), the
+phases are redrawn from the next stream ``(2, k + 1)`` so that e stays physical (at
+most 1 / 0.3 times the requested value for four affected tyres). With ``axle`` 1 or
+2 only that axle's two tyres carry the runout, n is still 4, so e is about twice the
+requested value.
+"""
+from __future__ import annotations
+
+import argparse
+import copy
+import difflib
+import logging
+import math
+import os
+import tempfile
+from dataclasses import dataclass
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+import yaml
+
+from .errors import CaseError
+from .response import Response
+
+if TYPE_CHECKING:  # heavy imports (Exudyn) only when a data set is made
+    from .case import Case
+
+log = logging.getLogger(__name__)
+
+__all__ = [
+    "DESCRIPTION",
+    "EFFECTS",
+    "NOISE_DENSITY",
+    "SCATTER_KEYS",
+    "TRUTH_FORMAT",
+    "SynthResult",
+    "add_synth_parser",
+    "base_case_dict",
+    "synth_command",
+    "synthesize",
+]
+
+#: Description written to every synthetic manifest (no hint of the effect).
+DESCRIPTION = "synthetic field test (monorail-exu synth)"
+#: ``format`` key of the truth file.
+TRUTH_FORMAT = "monorail-synth-truth/1"
+
+#: Effects and their parameters with defaults; ``REQUIRED`` marks a parameter without
+#: one. Parameter names are those of docs/diagnosis-output.md, plus the details of how
+#: a wheel effect is laid out (``axle``, ``in_phase``) and of a local defect.
+REQUIRED = object()
+EFFECTS: dict[str, dict[str, Any]] = {
+    "none": {},
+    "wheel_oor": {"eccentricity_mm": 3.0, "bogie": "both", "axle": "all", "in_phase": False},
+    "wheel_polygon": {"order": REQUIRED, "amplitude_mm": 0.5, "bogie": "both", "axle": "all", "in_phase": False},
+    "beam_span": {"span_m": 22.0, "amplitude_mm": 2.0},
+    "carbody_flexible_mode": {"frequency_hz": 9.0, "damping_ratio": 0.02, "modal_mass_kg": None},
+    "parameter_mismatch": {"parameter": REQUIRED, "factor": REQUIRED},
+    "local_defect": {"position_m": REQUIRED, "depth_mm": 3.0, "length_m": 1.0},
+}
+
+#: Vehicle keys that get the random scatter (dotted, as in the vehicle file).
+SCATTER_KEYS = (
+    "car_body.mass",
+    "bogie.mass",
+    "air_spring.vertical_stiffness",
+    "air_spring.vertical_damping",
+    "driving_tyre.vertical_stiffness",
+    "driving_tyre.vertical_damping",
+)
+
+#: Default one-sided sensor-noise density per body, (m/s^2)^2/Hz.
+NOISE_DENSITY = {"carbody": 2e-5, "bogie": 2e-4}
+
+#: Track amplitude factor range drawn when ``track_scale`` is not given.
+TRACK_SCALE_RANGE = (0.7, 1.4)
+#: Smallest accepted |mean exp(i phi)| of a bogie's affected tyres before a redraw.
+MIN_PHASE_COHERENCE = 0.3
+
+_STREAM_TRACK, _STREAM_SCATTER, _STREAM_PHASES, _STREAM_NOISE = 0, 1, 2, 3
+_ALL_CHANNELS = tuple(f"{s}_{a}" for s in ("carbody_front", "carbody_rear", "carbody_centre",
+                                             "bogie_front", "bogie_rear") for a in "xyz")
+
+
+@dataclass
+class SynthResult:
+    """A synthetic field test.
+
+    Attributes
+    ----------
+    measurement_folder : Path or None
+        The data set written (``monorail-measurement/1``), None if ``out`` was None.
+    responses : list of Response
+        The runs as written: noisy accelerations (m/s^2) of the selected channels.
+        ``metadata`` holds ``start_position_m`` and the rolling circumferences.
+    truth : dict
+        What the diagnosis should find (see :func:`synthesize`).
+    case : Case
+        The case that was simulated (effect, scatter, track seed and scale included).
+    """
+
+    measurement_folder: Path | None
+    responses: list[Response]
+    truth: dict
+    case: "Case"
+
+
+def base_case_dict() -> dict:
+    """The default base case: ``cases/chongqing_baseline.yaml``, built in code.
+
+    Chongqing straddle monorail car (vehicle ``chongqing-l2``) over the modified FRA
+    class-6 track (wavelengths 0.5-10 m), round wheels, 6 s run-in, step 0.002 s.
+    """
+    return {
+        "format": "monorail-case/1",
+        "name": "chongqing_baseline",
+        "description": "Chongqing monorail over the modified FRA class-6 track, no wheel out-of-round",
+        "vehicle": "chongqing-l2",
+        "track": {"class": 6, "wavelength_band_m": [0.5, 10.0], "scale": 1.0, "seed": 1},
+        "run": {"speeds_kmh": [40, 50, 60, 70], "duration_s": 30.0, "run_in_s": 6.0, "sample_rate_hz": 200.0},
+        "solver": {"step_s": 0.002, "spectral_radius": 0.9},
+        "output": {"plots": False, "forces": False},
+    }
+
+
+# ----------------------------------------------------------------------------
+# Parameters
+# ----------------------------------------------------------------------------
+
+
+def _flag(name: str) -> str:
+    return "--" + name.replace("_", "-")
+
+
+def _is_finite_number(value) -> bool:
+    return (not isinstance(value, (bool, np.bool_)) and isinstance(value, (int, float, np.integer, np.floating))
+            and math.isfinite(float(value)))
+
+
+def _number(effect: str, name: str, value) -> float:
+    """An effect parameter as a float; CaseError naming the effect and the flag."""
+    if not _is_finite_number(value):
+        raise CaseError(f"--effect {effect}: {_flag(name)} must be a finite number (got {value!r})")
+    return float(value)
+
+
+def _setting(name: str, value) -> float:
+    """A run setting as a float; CaseError naming the flag."""
+    if not _is_finite_number(value):
+        raise CaseError(f"{_flag(name)}: must be a finite number (got {value!r})")
+    return float(value)
+
+
+def _effect_parameters(effect: str, parameters: dict | None) -> dict:
+    """Validated parameters of an effect, defaults filled in (no vehicle checks)."""
+    if effect not in EFFECTS:
+        hint = difflib.get_close_matches(str(effect), list(EFFECTS), n=1)
+        raise CaseError(f"--effect {effect}: unknown effect"
+                        + (f" (did you mean '{hint[0]}'?)" if hint else "")
+                        + f"; the catalogue: {', '.join(EFFECTS)}")
+    given = {k: v for k, v in (parameters or {}).items() if v is not None}
+    spec = EFFECTS[effect]
+    for key in given:
+        if key not in spec:
+            known = ", ".join(_flag(k) for k in spec) or "none"
+            raise CaseError(f"--effect {effect}: {_flag(key)} does not apply (its parameters: {known})")
+    p = {}
+    for key, default in spec.items():
+        if key in given:
+            p[key] = given[key]
+        elif default is REQUIRED:
+            raise CaseError(f"--effect {effect}: {_flag(key)} is required")
+        elif default is not None:
+            p[key] = default
+
+    def positive(key):
+        p[key] = _number(effect, key, p[key])
+        if not p[key] > 0:
+            raise CaseError(f"--effect {effect}: {_flag(key)} must be > 0 (got {p[key]:g})")
+
+    if effect in ("wheel_oor", "wheel_polygon"):
+        if effect == "wheel_polygon":
+            order = _number(effect, "order", p["order"])
+            if order != int(order) or order < 2:
+                raise CaseError(f"--effect {effect}: --order must be an integer >= 2 (got {order:g})")
+            p["order"] = int(order)
+        positive("eccentricity_mm" if effect == "wheel_oor" else "amplitude_mm")
+        if p["bogie"] not in ("front", "rear", "both"):
+            raise CaseError(f"--effect {effect}: --bogie must be front, rear or both (got {p['bogie']!r})")
+        axle = str(p["axle"]).strip()
+        if axle not in ("all", "1", "2"):
+            raise CaseError(f"--effect {effect}: --axle must be all, 1 or 2 (got {p['axle']!r})")
+        p["axle"] = axle
+        if not isinstance(p["in_phase"], (bool, np.bool_)):
+            raise CaseError(f"--effect {effect}: --in-phase must be true or false (got {p['in_phase']!r})")
+        p["in_phase"] = bool(p["in_phase"])
+    elif effect == "beam_span":
+        positive("span_m")
+        positive("amplitude_mm")
+    elif effect == "carbody_flexible_mode":
+        positive("frequency_hz")
+        p["damping_ratio"] = _number(effect, "damping_ratio", p["damping_ratio"])
+        if not 0.0 <= p["damping_ratio"] < 1.0:
+            raise CaseError(f"--effect {effect}: --damping-ratio must be in [0, 1) (got {p['damping_ratio']:g})")
+        if "modal_mass_kg" in p:
+            positive("modal_mass_kg")
+    elif effect == "parameter_mismatch":
+        if not isinstance(p["parameter"], str) or not p["parameter"].strip():
+            raise CaseError(f"--effect {effect}: --parameter must be a dotted vehicle key, "
+                            "e.g. air_spring.vertical_stiffness")
+        p["parameter"] = p["parameter"].strip()
+        positive("factor")
+    elif effect == "local_defect":
+        p["position_m"] = _number(effect, "position_m", p["position_m"])
+        p["depth_mm"] = _number(effect, "depth_mm", p["depth_mm"])
+        if p["depth_mm"] == 0 or abs(p["depth_mm"]) > 50:
+            raise CaseError(f"--effect {effect}: --depth-mm must be non-zero and at most 50 mm "
+                            f"in size (got {p['depth_mm']:g}; negative: a bump)")
+        positive("length_m")
+    return p
+
+
+def _check_vehicle_key(key: str, vehicle_raw: dict) -> None:
+    """Refuse a ``parameter_mismatch`` key that is not a numeric vehicle parameter."""
+    node: Any = vehicle_raw
+    parts = key.split(".")
+    for i, part in enumerate(parts):
+        if not isinstance(node, dict) or part not in node:
+            options = [str(k) for k in node] if isinstance(node, dict) else []
+            hint = difflib.get_close_matches(part, options, n=1)
+            raise CaseError(f"--effect parameter_mismatch: --parameter {key}: unknown vehicle key '{part}'"
+                            + (f" (did you mean '{'.'.join(parts[:i] + [hint[0]])}'?)" if hint else ""))
+        node = node[part]
+    numeric = (isinstance(node, (int, float)) and not isinstance(node, bool)) or (
+        isinstance(node, list) and node and all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in node))
+    if not numeric:
+        raise CaseError(f"--effect parameter_mismatch: --parameter {key}: not a numeric vehicle parameter "
+                        f"(value {node!r})")
+
+
+def _base_data(base_case) -> tuple[dict, Path | None]:
+    """Raw mapping and folder of the base case (a Case, a mapping or a case file)."""
+    from .case import CASE_FORMAT, Case
+    from .schema import read_yaml
+
+    if base_case is None:
+        return base_case_dict(), None
+    if isinstance(base_case, Case):
+        return base_case.to_dict(), base_case.folder
+    if isinstance(base_case, dict):
+        return copy.deepcopy(base_case), None
+    path = Path(base_case)
+    data = read_yaml(path)
+    if data.get("format") != CASE_FORMAT:
+        raise CaseError(f"{path}: format: expected '{CASE_FORMAT}' (got {data.get('format')!r})")
+    return data, path.parent
+
+
+def _rng(seed: int, *key: int) -> np.random.Generator:
+    return np.random.default_rng(np.random.SeedSequence(int(seed), spawn_key=tuple(int(k) for k in key)))
+
+
+def _select_channels(channels, available: list[str]) -> list[str]:
+    """The channels to keep: all of ``available`` (None), ``"carbody"`` or a list of names."""
+    if channels is None or channels == "all":
+        out = list(available)
+    else:
+        if isinstance(channels, str):
+            channels = [c.strip() for c in channels.split(",") if c.strip()]
+        out = []
+        for c in channels:
+            names = [n for n in available if n.startswith(f"{c}_")] if c in ("carbody", "bogie") else [c]
+            for n in names:
+                if n not in _ALL_CHANNELS:
+                    hint = difflib.get_close_matches(str(n), _ALL_CHANNELS, n=1)
+                    raise CaseError(f"--channels: unknown channel '{n}'"
+                                    + (f" (did you mean '{hint[0]}'?)" if hint else "")
+                                    + "; channels are <carbody|bogie>_<front|rear|centre>_<x|y|z>, or 'carbody'")
+                if n not in available:
+                    raise CaseError(f"--channels: the vehicle has no sensor for {n}")
+                if n not in out:
+                    out.append(n)
+    if not any(n.startswith("carbody_") and n.endswith("_z") for n in out):
+        raise CaseError("--channels: keep at least one carbody_*_z channel (the measurement format needs one)")
+    return out
+
+
+def _noise_densities(noise_density, names: list[str]) -> dict[str, float]:
+    """One-sided noise density of every channel, (m/s^2)^2/Hz."""
+    out = {n: NOISE_DENSITY[n.split("_")[0]] for n in names}
+    if noise_density is None:
+        return out
+    if isinstance(noise_density, dict):
+        items = noise_density.items()
+    else:
+        items = [("all", noise_density)]
+    for key, value in items:
+        if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value) or value < 0:
+            raise CaseError(f"--noise-density: must be a number >= 0 in (m/s^2)^2/Hz (got {value!r})")
+        if key == "all":
+            targets = names
+        elif key in ("carbody", "bogie"):
+            targets = [n for n in names if n.startswith(key + "_")]
+        elif key in _ALL_CHANNELS:
+            targets = [key] if key in names else []
+        else:
+            raise CaseError(f"--noise-density: unknown channel or body '{key}' (carbody, bogie or a channel name)")
+        for n in targets:
+            out[n] = float(value)
+    return out
+
+
+def _wheel_layout(effect: str, p: dict, names: list[str], seed: int) -> tuple[list[dict], dict]:
+    """Per-tyre out-of-round entries (numeric phases) and the truth details.
+
+    The phases are drawn first (stream ``(2, k)``), then the amplitude of each
+    bogie's affected tyres is scaled so that its in-phase equivalent is exactly the
+    requested value (see the module docstring).
+    """
+    target = p["eccentricity_mm"] if effect == "wheel_oor" else p["amplitude_mm"]
+    order = 1 if effect == "wheel_oor" else p["order"]
+    present = sorted({n.split("_")[1] for n in names}, key=["front", "rear"].index)
+    bogies = present if p["bogie"] == "both" else [p["bogie"]]
+    for b in bogies:
+        if b not in present:
+            raise CaseError(f"--effect {effect}: --bogie {b}: the vehicle has no {b} bogie")
+    axles = ("1", "2") if p["axle"] == "all" else (p["axle"],)
+    affected = {b: [n for n in names if n.startswith(f"driving_{b}_") and n.split("_")[2] in axles] for b in bogies}
+    n_bogie = {b: sum(1 for n in names if n.startswith(f"driving_{b}_")) for b in bogies}
+    draws = 0
+    if p["in_phase"]:
+        phases = {n: 0.0 for n in names}
+    else:
+        for k in range(1000):
+            rng = _rng(seed, _STREAM_PHASES, k)
+            phases = {n: float(rng.uniform(0.0, 2 * np.pi)) for n in names}   # every tyre, fixed order
+            draws = k + 1
+            if all(abs(np.mean([np.exp(1j * phases[n]) for n in affected[b]])) >= MIN_PHASE_COHERENCE
+                   for b in bogies):
+                break
+        else:  # pragma: no cover - probability ~0
+            raise CaseError(f"--effect {effect}: no phase draw with |mean exp(i phi)| >= {MIN_PHASE_COHERENCE}")
+    entries = []
+    amplitude = {}
+    for b in bogies:
+        total = abs(sum(np.exp(1j * phases[n]) for n in affected[b]))
+        amplitude[b] = float(target * n_bogie[b] / total)
+        for n in affected[b]:
+            entries.append({"tyres": n, "order": order, "amplitude_mm": amplitude[b], "phase": phases[n]})
+    details = {"order": order, "axle": p["axle"], "in_phase": p["in_phase"], "phase_draws": draws,
+               "tyres": {e["tyres"]: {"amplitude_mm": e["amplitude_mm"], "phase_rad": e["phase"]} for e in entries}}
+    return entries, details
+
+
+# ----------------------------------------------------------------------------
+# The generator
+# ----------------------------------------------------------------------------
+
+
+def synthesize(effect: str, parameters: dict | None = None, speeds_kmh=(40, 50, 60), out=None,
+               duration_s: float = 30.0, sample_rate_hz: float = 200.0, channels=None, seed: int = 0,
+               noise_density=None, scatter: float = 0.03, track_scale: float | None = None,
+               worn_mm: float = 0.0, base_case=None, *, force: bool = False,
+               progress: bool = False) -> SynthResult:
+    """Simulate a field test with one known effect and write it as a measured data set.
+
+    Parameters
+    ----------
+    effect : str
+        One of :data:`EFFECTS`: ``none``, ``wheel_oor``, ``wheel_polygon``,
+        ``beam_span``, ``carbody_flexible_mode``, ``parameter_mismatch``,
+        ``local_defect``.
+    parameters : dict, optional
+        The effect's parameters (None values count as not given):
+
+        - ``wheel_oor``: ``eccentricity_mm`` (in-phase equivalent, default 3),
+          ``bogie`` (``front``, ``rear``, ``both``), ``axle`` (``all``, 1, 2),
+          ``in_phase`` (default False: random per-tyre phases).
+        - ``wheel_polygon``: ``order`` (>= 2, required), ``amplitude_mm`` (in-phase
+          equivalent, default 0.5), ``bogie``, ``axle``, ``in_phase``.
+        - ``beam_span``: ``span_m`` (default 22), ``amplitude_mm`` (mid-span sag,
+          default 2), as ``track.beam_span``.
+        - ``carbody_flexible_mode``: ``frequency_hz`` (default 9), ``damping_ratio``
+          (default 0.02), ``modal_mass_kg`` (default: the uniform beam's, a quarter
+          of the car-body mass), as ``car_body.bending``.
+        - ``parameter_mismatch``: ``parameter`` (dotted vehicle key) and ``factor``
+          (true over baseline value), both required, as ``scale``.
+        - ``local_defect``: ``position_m`` (track position, required; it must lie in
+          the recorded stretch of at least one run), ``depth_mm`` (default 3,
+          negative: a bump), ``length_m`` (default 1), as ``track.local_defects``.
+    speeds_kmh : sequence of float
+        One run per speed, km/h (one speed: a single-run data set).
+    out : path, optional
+        Data-set folder to write (through a staging folder: complete or not at all).
+        A non-empty folder is refused unless ``force``. None: write nothing.
+    duration_s : float
+        Recorded length per run, s (at least 10).
+    sample_rate_hz : float
+        Sampling rate, Hz (at least 100). The solver step is
+        ``min(base step, 1 / sample_rate_hz)`` (0.002 s for the default base case).
+    channels : list of str or str, optional
+        Channel names to keep, or ``"carbody"`` (the car-body channels only);
+        default all 15. At least one ``carbody_*_z`` must remain.
+    seed : int
+        Seed of everything random (track seed and scale, scatter, phases, noise).
+    noise_density : float or dict, optional
+        One-sided sensor-noise density, (m/s^2)^2/Hz: one number for every channel,
+        or a mapping ``carbody`` / ``bogie`` / channel name -> density. Default
+        :data:`NOISE_DENSITY` (2e-5 car body, 2e-4 bogies). 0: no noise.
+    scatter : float
+        Half-width of the uniform random factor on :data:`SCATTER_KEYS` (0.03: +-3 %).
+    track_scale : float, optional
+        Track amplitude factor relative to the base case's; default random in
+        [0.7, 1.4].
+    worn_mm : float
+        Radius reduction of worn tyres, mm (via ``wheels.radius_offset_mm``): the
+        tyres carrying the out-of-round for the wheel effects, every driving tyre
+        otherwise. They roll on a smaller circumference than the nominal one.
+    base_case : Case, dict or path, optional
+        The baseline to start from; default :func:`base_case_dict`. Its run-in, solver
+        settings and start position are kept.
+    force : bool
+        Replace a non-empty ``out`` folder.
+    progress : bool
+        Show a progress bar (one step per run) on stderr.
+
+    Returns
+    -------
+    SynthResult
+        ``truth`` holds ``format``, ``effect``, ``parameters`` (as the catalogue
+        defines them; wheel amplitudes are the in-phase equivalents averaged over the
+        affected bogies), ``track_scale``, ``track_seed``, ``scatter`` (dotted key ->
+        factor), ``seed``, ``noise_density`` (channel -> (m/s^2)^2/Hz),
+        ``radius_offset_mm``, ``runs`` (per run: speed, start position, rolling
+        circumference per driving tyre) and ``details`` (effect specifics, e.g. the
+        per-tyre amplitudes and phases).
+
+    Raises
+    ------
+    CaseError
+        One line naming the bad parameter, e.g. ``--effect wheel_polygon: --order
+        must be an integer >= 2 (got 1)``.
+    SolverError
+        If a run does not converge (e.g. a very large runout lifts the tyres off).
+    """
+    from .case import Case
+    from .layout import tyre_layout
+    from .vehicle import vehicle_data
+
+    p = _effect_parameters(effect, parameters)
+
+    # -- run settings -------------------------------------------------------------
+    speeds = [_setting("speeds", v) for v in (list(speeds_kmh) if speeds_kmh is not None else [])]
+    if not speeds:
+        raise CaseError("--speeds: at least one speed is required, e.g. 40,50,60")
+    for v in speeds:
+        if v <= 0:
+            raise CaseError(f"--speeds: {v:g} km/h is not > 0")
+        if speeds.count(v) > 1:
+            raise CaseError(f"--speeds: {v:g} km/h is given twice (one run per speed)")
+    duration_s = _setting("duration_s", duration_s)
+    if duration_s < 10.0:
+        raise CaseError(f"--duration-s: {duration_s:g} s is too short (at least 10 s per run)")
+    sample_rate_hz = _setting("sample_rate_hz", sample_rate_hz)
+    if sample_rate_hz < 100.0:
+        raise CaseError(f"--sample-rate-hz: {sample_rate_hz:g} Hz is too low (at least 100 Hz)")
+    if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
+        raise CaseError(f"--seed: must be a non-negative integer (got {seed!r})")
+    scatter = _setting("scatter", scatter)
+    if not 0.0 <= scatter < 0.5:
+        raise CaseError(f"--scatter: must be in [0, 0.5) (got {scatter:g})")
+    worn_mm = _setting("worn_mm", worn_mm)
+    if not 0.0 <= worn_mm <= 50.0:
+        raise CaseError(f"--worn-mm: must be in [0, 50] mm (got {worn_mm:g})")
+    if track_scale is not None:
+        track_scale = _setting("track_scale", track_scale)
+        if track_scale < 0:
+            raise CaseError(f"--track-scale: must be >= 0 (got {track_scale:g})")
+    data, folder = _base_data(base_case)
+    base = Case.from_dict(copy.deepcopy(data), "base case", folder)
+    names_out = _select_channels(channels, [n for n in _ALL_CHANNELS if n.rsplit("_", 1)[0] in base.vehicle.sensors])
+    densities = _noise_densities(noise_density, names_out)
+    lo, hi = base.vehicle.speed_range_kmh
+    for v in speeds:
+        if not lo <= v <= hi:
+            raise CaseError(f"--speeds: {v:g} km/h is outside the vehicle's range {lo:g}-{hi:g} km/h")
+    if effect == "parameter_mismatch":
+        raw, _ = vehicle_data(base.model.vehicle, base.folder, "base case")
+        _check_vehicle_key(p["parameter"], raw)
+    driving = [t.name for t in tyre_layout(base.vehicle) if t.kind == "driving"]
+
+    # -- unkindness ---------------------------------------------------------------
+    rng = _rng(seed, _STREAM_TRACK)
+    track_seed = int(rng.integers(2, 2**31 - 1))
+    drawn_scale = float(rng.uniform(*TRACK_SCALE_RANGE))
+    track_scale = drawn_scale if track_scale is None else track_scale
+    rng = _rng(seed, _STREAM_SCATTER)
+    drawn = {k: float(1.0 + rng.uniform(-scatter, scatter)) for k in SCATTER_KEYS}
+    factors = {k: f for k, f in drawn.items() if scatter > 0 and not (effect == "parameter_mismatch"
+                                                                        and k == p["parameter"])}
+
+    data = copy.deepcopy(data)
+    data["name"] = "synthetic_field_test"
+    data["description"] = DESCRIPTION
+    track = data.setdefault("track", {})
+    track["seed"] = track_seed
+    track["scale"] = float(track.get("scale", 1.0)) * track_scale
+    run = data.setdefault("run", {})
+    run.update({"speeds_kmh": speeds, "duration_s": duration_s, "sample_rate_hz": sample_rate_hz})
+    solver = data.setdefault("solver", {})
+    solver["step_s"] = min(float(solver.get("step_s", 0.002)), 1.0 / sample_rate_hz)
+    data["output"] = {"plots": False, "forces": False}
+    scale = dict(data.get("scale") or {})
+    for k, f in factors.items():
+        scale[k] = float(scale.get(k, 1.0)) * f
+    overrides = dict(data.get("overrides") or {})
+    wheels = dict(data.get("wheels") or {})
+    details: dict[str, Any] = {}
+    worn_tyres = driving
+
+    if effect in ("wheel_oor", "wheel_polygon"):
+        entries, details = _wheel_layout(effect, p, driving, seed)
+        wheels["out_of_round"] = list(wheels.get("out_of_round") or []) + entries
+        worn_tyres = [e["tyres"] for e in entries]
+    elif effect == "beam_span":
+        track["beam_span"] = {"span_m": p["span_m"], "amplitude_mm": p["amplitude_mm"]}
+    elif effect == "carbody_flexible_mode":
+        overrides["car_body.bending.enabled"] = True
+        overrides["car_body.bending.frequency_hz"] = p["frequency_hz"]
+        overrides["car_body.bending.damping_ratio"] = p["damping_ratio"]
+        if "modal_mass_kg" in p:
+            overrides["car_body.bending.modal_mass"] = p["modal_mass_kg"]
+    elif effect == "parameter_mismatch":
+        scale[p["parameter"]] = float(scale.get(p["parameter"], 1.0)) * p["factor"]
+    elif effect == "local_defect":
+        x0 = base.track.start_position_m
+        spans = [(v, x0 + v / 3.6 * base.run.run_in_s, x0 + v / 3.6 * (base.run.run_in_s + duration_s))
+                 for v in speeds]
+        inside = [v for v, a, b in spans if a <= p["position_m"] <= b]
+        if not inside:
+            ranges = ", ".join(f"{v:g} km/h: {a:.1f}-{b:.1f} m" for v, a, b in spans)
+            raise CaseError(f"--effect local_defect: --position-m {p['position_m']:g} m is outside the recorded "
+                            f"track of every run ({ranges})")
+        track["local_defects"] = list(track.get("local_defects") or []) + [
+            {"position_m": p["position_m"], "depth_mm": p["depth_mm"], "length_m": p["length_m"]}]
+        details = {"runs_with_defect": [f"run_{v:g}kmh.csv" for v in inside]}
+    if worn_mm > 0:
+        offsets = dict(wheels.get("radius_offset_mm") or {})
+        for n in worn_tyres:
+            offsets[n] = float(offsets.get(n, 0.0)) - worn_mm
+        wheels["radius_offset_mm"] = offsets
+    if scale:
+        data["scale"] = scale
+    if overrides:
+        data["overrides"] = overrides
+    if wheels:
+        data["wheels"] = wheels
+    case = Case.from_dict(data, "synth", folder)
+
+    if out is not None:
+        from .results import check_target
+
+        check_target(Path(out), force)
+
+    # -- simulate, add sensor noise ---------------------------------------------------
+    from tqdm.auto import tqdm
+
+    from .run import TAIL_S, simulate_run
+
+    responses = []
+    runs_truth = []
+    per_run = case.run.run_in_s + duration_s + TAIL_S
+    bar = tqdm(total=round(len(speeds) * per_run), unit="s sim", desc="synth", disable=not progress, leave=False)
+    try:
+        for k, v in enumerate(speeds):
+            bar.set_postfix_str(f"{v:g} km/h")
+            def advance(t, done=k * per_run):
+                bar.update(max(0, round(done + t) - bar.n))
+
+            r = simulate_run(case, v, progress=advance).response
+            n = len(r.time)
+            chans = {}
+            for name in names_out:
+                x = np.asarray(r.channels[name], dtype=float)
+                sigma = math.sqrt(densities[name] * sample_rate_hz / 2.0)
+                if sigma > 0:
+                    noise_rng = _rng(seed, _STREAM_NOISE, int(round(v * 1000)), _ALL_CHANNELS.index(name))
+                    x = x + sigma * noise_rng.standard_normal(n)
+                chans[name] = x
+            responses.append(Response(r.time, chans, r.speed_kmh, source="simulation", name=r.name,
+                                      metadata=dict(r.metadata)))
+            runs_truth.append({"file": r.name, "speed_kmh": float(v),
+                               "start_position_m": float(r.metadata["start_position_m"]),
+                               "rolling_circumference_m": dict(zip(driving, r.metadata["rolling_circumferences_m"]))})
+            log.info("synth: %g km/h simulated, %d channels, %d samples", v, len(chans), n)
+    finally:
+        bar.close()
+
+    # -- truth --------------------------------------------------------------------------
+    truth_params: dict[str, Any]
+    if effect in ("wheel_oor", "wheel_polygon"):
+        from .wheels import in_phase_equivalent, resolve_harmonics
+
+        harmonics = resolve_harmonics(case.wheels, driving)
+        eq = in_phase_equivalent(harmonics, driving, details["order"])
+        bogies = ["front", "rear"] if p["bogie"] == "both" else [p["bogie"]]
+        bogies = [b for b in bogies if any(n.startswith(f"driving_{b}_") for n in driving)]
+        value = float(np.mean([eq[b] * 1e3 for b in bogies]))
+        details["in_phase_equivalent_mm"] = {b: eq[b] * 1e3 for b in bogies}
+        if effect == "wheel_oor":
+            truth_params = {"eccentricity_mm": value, "bogie": p["bogie"]}
+        else:
+            truth_params = {"order": p["order"], "amplitude_mm": value, "bogie": p["bogie"]}
+    elif effect == "carbody_flexible_mode":
+        from .bending import modal_mass
+
+        cb = case.vehicle.car_body
+        truth_params = {"frequency_hz": p["frequency_hz"], "damping_ratio": p["damping_ratio"],
+                        "modal_mass_kg": float(cb.bending.modal_mass or modal_mass(cb.mass, cb.length))}
+    else:
+        truth_params = {k: v for k, v in p.items()}
+    truth = {
+        "format": TRUTH_FORMAT,
+        "effect": effect,
+        "parameters": truth_params,
+        "track_scale": float(track_scale),
+        "track_seed": track_seed,
+        "scatter": factors,
+        "seed": int(seed),
+        "noise_density": densities,
+        "radius_offset_mm": dict(case.wheels.radius_offset_mm),
+        "runs": runs_truth,
+        "details": details,
+    }
+
+    folder_out = None
+    if out is not None:
+        from .measurement import write_measurement
+        from .results import staged_folder
+
+        with staged_folder(Path(out), force) as tmp:
+            write_measurement(tmp, responses, vehicle=case.vehicle.name, description=DESCRIPTION)
+        folder_out = Path(out)
+        log.info("synth: data set written to %s", folder_out)
+    return SynthResult(folder_out, responses, truth, case)
+
+
+def write_truth(path, truth: dict) -> Path:
+    """Write a truth mapping as YAML (atomically: a temporary file, then a rename)."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    text = yaml.safe_dump(truth, sort_keys=False, allow_unicode=True)
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
+    try:
+        with os.fdopen(fd, "w", encoding="utf-8") as fh:
+            fh.write(text)
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+    return path
+
+
+# ----------------------------------------------------------------------------
+# Command line
+# ----------------------------------------------------------------------------
+
+_PARAMETER_FLAGS = {
+    "eccentricity_mm": "wheel_oor: in-phase equivalent eccentricity, mm (default 3)",
+    "amplitude_mm": "wheel_polygon: in-phase equivalent amplitude, mm (default 0.5); "
+                    "beam_span: mid-span sag, mm (default 2)",
+    "order": "wheel_polygon: harmonic order n >= 2 (required)",
+    "bogie": "wheel effects: front, rear or both (default)",
+    "axle": "wheel effects: all (default), 1 (leading) or 2",
+    "span_m": "beam_span: distance between piers, m (default 22)",
+    "frequency_hz": "carbody_flexible_mode: natural frequency, Hz (default 9)",
+    "damping_ratio": "carbody_flexible_mode: damping ratio (default 0.02)",
+    "modal_mass_kg": "carbody_flexible_mode: modal mass, kg (default: a quarter of the car-body mass)",
+    "parameter": "parameter_mismatch: dotted vehicle key, e.g. air_spring.vertical_stiffness (required)",
+    "factor": "parameter_mismatch: true value over baseline value (required)",
+    "position_m": "local_defect: track position of its centre, m (required)",
+    "depth_mm": "local_defect: depth, mm (default 3; negative: a bump)",
+    "length_m": "local_defect: length, m (default 1)",
+}
+_TEXT_FLAGS = ("bogie", "axle", "parameter")
+
+
+def add_synth_parser(subparsers) -> argparse.ArgumentParser:
+    """Add the ``synth`` sub-command to the ``monorail-exu`` parser's subparsers."""
+    s = subparsers.add_parser(
+        "synth", help="make a synthetic field test (measured data set) with one known effect",
+        description="Simulate the baseline car with one known effect plus realistic nuisances (own track "
+                    "seed and scale, parameter scatter, sensor noise) and write a monorail-measurement/1 "
+                    "data set. The truth is written only with --truth, outside the data set.")
+    s.add_argument("--effect", required=True, help=f"one of: {', '.join(EFFECTS)}")
+    g = s.add_argument_group("effect parameters")
+    for key, text in _PARAMETER_FLAGS.items():
+        g.add_argument(_flag(key), dest=key, metavar="TEXT" if key in _TEXT_FLAGS else "X", help=text)
+    g.add_argument("--in-phase", dest="in_phase", action="store_true", default=None,
+                   help="wheel effects: all tyres in phase (default: a random phase per tyre)")
+    s.add_argument("--speeds", default="40,50,60", help="comma-separated speeds, km/h (default 40,50,60)")
+    s.add_argument("--single-run", action="store_true", help="one run only, at the first of --speeds")
+    s.add_argument("--duration-s", default="30", help="recorded length per run, s (default 30, at least 10)")
+    s.add_argument("--sample-rate-hz", default="200", help="sampling rate, Hz (default 200)")
+    s.add_argument("--channels", help="comma-separated channel names, or 'carbody' (default: all)")
+    s.add_argument("--seed", default="0", help="seed of everything random (default 0)")
+    s.add_argument("--noise-density", metavar="X|KEY=X,...",
+                   help="sensor-noise density, (m/s^2)^2/Hz: one number, or e.g. carbody=2e-5,bogie=2e-4")
+    s.add_argument("--scatter", default="0.03", help="random parameter scatter, +- fraction (default 0.03)")
+    s.add_argument("--track-scale", help="track amplitude factor (default: random in 0.7-1.4)")
+    s.add_argument("--worn-mm", default="0", help="radius reduction of the worn tyres, mm (default 0)")
+    s.add_argument("--base-case", metavar="CASE", help="base case file (default: the built-in Chongqing baseline)")
+    s.add_argument("--truth", metavar="FILE", help="write the truth (YAML) here; never inside the data set")
+    s.add_argument("--out", required=True, metavar="DATASET", help="data-set folder to write")
+    s.add_argument("--force", action="store_true", help="replace a non-empty data-set folder (and truth file)")
+    s.add_argument("--quiet", action="store_true", help="no progress bar")
+    s.set_defaults(func=synth_command)
+    return s
+
+
+def _float_arg(flag: str, text: str) -> float:
+    try:
+        value = float(text)
+    except (TypeError, ValueError):
+        raise CaseError(f"{flag}: expected a number (got {text!r})") from None
+    if not math.isfinite(value):
+        raise CaseError(f"{flag}: expected a finite number (got {text!r})")
+    return value
+
+
+def _parse_noise(text: str | None):
+    if text is None:
+        return None
+    if "=" not in text:
+        return _float_arg("--noise-density", text)
+    out = {}
+    for item in text.split(","):
+        key, sep, value = item.partition("=")
+        if not sep or not key.strip():
+            raise CaseError(f"--noise-density: expected a number or KEY=X,... (got {text!r})")
+        out[key.strip()] = _float_arg("--noise-density", value)
+    return out
+
+
+def _inside(path: Path, folder: Path) -> bool:
+    path, folder = path.resolve(), folder.resolve()
+    return path == folder or folder in path.parents
+
+
+def synth_command(args) -> int:
+    """``monorail-exu synth``: parse the flags, call :func:`synthesize`, write the truth."""
+    parameters: dict[str, Any] = {}
+    for key in _PARAMETER_FLAGS:
+        value = getattr(args, key, None)
+        if value is not None:
+            parameters[key] = value if key in _TEXT_FLAGS else _float_arg(_flag(key), value)
+    if args.in_phase:
+        parameters["in_phase"] = True
+    try:
+        speeds = [float(v) for v in args.speeds.split(",") if v.strip()]
+    except ValueError:
+        raise CaseError(f"--speeds: expected comma-separated km/h, e.g. 40,50,60 (got {args.speeds!r})") from None
+    if args.single_run:
+        speeds = speeds[:1]
+    seed_text = str(args.seed).strip()
+    if not seed_text.isdigit():
+        raise CaseError(f"--seed: expected a non-negative integer (got {args.seed!r})")
+    out = Path(args.out)
+    truth_path = Path(args.truth) if args.truth else None
+    if truth_path is not None:
+        if _inside(truth_path, out):
+            raise CaseError(f"--truth {truth_path}: must not be inside the data set {out} "
+                            "(the diagnosis must not see it)")
+        if truth_path.is_dir():
+            raise CaseError(f"--truth {truth_path}: is a folder")
+        if truth_path.exists() and not args.force:
+            raise CaseError(f"--truth {truth_path}: exists (use --force to replace it)")
+    result = synthesize(
+        args.effect, parameters, speeds_kmh=speeds, out=out,
+        duration_s=_float_arg("--duration-s", args.duration_s),
+        sample_rate_hz=_float_arg("--sample-rate-hz", args.sample_rate_hz),
+        channels=args.channels, seed=int(seed_text), noise_density=_parse_noise(args.noise_density),
+        scatter=_float_arg("--scatter", args.scatter),
+        track_scale=None if args.track_scale is None else _float_arg("--track-scale", args.track_scale),
+        worn_mm=_float_arg("--worn-mm", args.worn_mm), base_case=args.base_case,
+        force=args.force, progress=not args.quiet)
+    for r in result.responses:
+        print(f"{r.speed_kmh:g} km/h: {r.duration_s:g} s at {r.sample_rate_hz:g} Hz, "
+              f"{len(r.channels)} channels, from track position {r.metadata['start_position_m']:.1f} m")
+    print(f"data set written to {result.measurement_folder}")
+    if truth_path is not None:
+        write_truth(truth_path, result.truth)
+        print(f"truth written to {truth_path}")
+    return 0
