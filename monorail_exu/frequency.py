@@ -1,0 +1,749 @@
+"""The fast frequency-domain path: the linearized vehicle under the track spectrum
+and the wheel out-of-round lines.
+
+One linearization about static equilibrium per (case, speed),
+``M q'' + C q' + K q = B u + Bd u'`` (:func:`monorail_exu.linear.linearize`,
+:func:`monorail_exu.linear.input_matrices`), is decomposed once into the complex
+modes of its first-order form; every frequency after that costs a few small
+matrix products. From it:
+
+* the acceleration PSD of every sensor channel under the track irregularities
+  (FRA spectra of :mod:`monorail_exu.track`, band-limited and scaled like the
+  time-domain profiles of :func:`monorail_exu.run.track_surfaces_for`);
+* the complex amplitude of every deterministic line (wheel out-of-round
+  harmonics, test-rig shaker sines);
+* the metrics of :func:`monorail_exu.metrics.flat_metrics` (RMS, line amplitude
+  at v / C, expected GB 5599 Sperling index) without a time integration:
+  :func:`linear_run_metrics`.
+
+Conventions. Complex amplitudes use ``x(t) = Re(X exp(i omega t))``; a sensor's
+acceleration per unit input is ``H = -omega^2 R (-omega^2 M + i omega C + K)^-1
+(B + i omega Bd)`` with ``R`` its displacement row
+(:func:`monorail_exu.linear.sensor_matrix`). PSDs are one-sided, ``variance =
+integral of S df``.
+
+Sources. Random response of a linear system ``S_y = |H|^2 S_u`` and the
+space-to-time conversion ``S_t(f) = S(Omega) 2 pi / v`` at ``Omega = 2 pi f / v``:
+D. E. Newland, *An Introduction to Random Vibrations, Spectral and Wavelet
+Analysis*, 3rd ed., Longman 1993 (transmission of random vibration, several
+correlated inputs). FRA spectra: ``shared/notes/domain.md`` section 3.1. Sperling index
+(GB 5599-85 / GB/T 5599-2019): ``domain.md`` section 1.1. Expected periodogram
+(spectrum convolved with Fejer's kernel): D. B. Percival and A. T. Walden,
+*Spectral Analysis for Physical Applications*, Cambridge 1993, ch. 6. Moments of
+the Rice distribution (sine plus Gaussian noise, raw moments through Kummer's
+function 1F1): S. O. Rice, "Mathematical analysis of random noise", Bell Syst.
+Tech. J. 24 (1945), part III. Gamma moment matching of a sum of positive
+variables: F. E. Satterthwaite, Biometrics Bull. 2 (1946) 110-114.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.linalg
+from scipy.special import gammaln, hyp1f1
+
+from .analysis.sperling import SPERLING_CONSTANT_CM, sperling_weighting
+from .case import Case
+from .linear import input_matrices, linearize, sensor_matrix
+from .metrics import STUDY_CHANNELS, oor_frequency_hz
+from .modes import static_model
+from .track import fra_psd
+from .wheels import resolve_harmonics, tyre_group
+
+__all__ = [
+    "LinearResponse",
+    "SPERLING_BAND_HZ",
+    "SPERLING_SEGMENT_S",
+    "linear_response",
+    "linear_run_metrics",
+    "sperling_expectation",
+    "transfer_function",
+]
+
+#: Segment length of the Sperling index, s (GB/T 5599-2019; as in ``flat_metrics``).
+SPERLING_SEGMENT_S = 5.0
+
+#: Band of the RMS and of the Sperling index, Hz (the upper limit is capped at fs / 2).
+SPERLING_BAND_HZ = (0.5, 40.0)
+
+#: Frequency grid points per Sperling line spacing 1 / T (grid step 1 / (4 T) = 0.05 Hz).
+#: For the study vehicle at 20-70 km/h RMS and E[W] are within 0.05 % of a 4 times finer grid.
+GRID_OVERSAMPLING = 4
+
+#: E[A^3] / E[A^2]^1.5 of a Rayleigh amplitude: Gamma(5/2).
+RAYLEIGH_THIRD_MOMENT = float(np.exp(gammaln(2.5)))
+
+_AXES = "xyz"
+_CM3 = 1.0e6  # (m/s^2 -> cm/s^2)^3
+
+#: Largest m n k of one complex matrix product in the modal sweep. OpenBLAS runs zgemm
+#: single-threaded up to 2^16 = 65536; threaded products of this size took up to 100
+#: times longer on a loaded 2-core machine (threads waiting for a busy core), so the
+#: frequency axis is cut into blocks that stay below it.
+_MAX_MNK = 65536
+
+
+# --------------------------------------------------------------------------------------
+# results
+# --------------------------------------------------------------------------------------
+@dataclass
+class LinearResponse:
+    """Frequency-domain response of one case at one speed (for plotting).
+
+    Attributes
+    ----------
+    frequency_hz : ndarray, shape (n_f,)
+        Frequencies of ``psd``, Hz.
+    psd : dict of str to ndarray
+        One-sided acceleration PSD of the random (track) part per channel
+        (``carbody_front_z``, ...), (m/s^2)^2/Hz; zero outside the track band.
+    lines : list of (float, dict of str to complex)
+        Deterministic lines (wheel out-of-round harmonics, shaker sines): their
+        frequency in Hz and per channel the complex acceleration amplitude in m/s^2,
+        ``a(t) = Re(A exp(2 pi i f t))``, lowest frequency first.
+    speed_kmh : float
+        Running speed, km/h.
+    rolling_circumference_m : float
+        Mean of 2 pi times the driving tyres' loaded radius, m.
+    """
+
+    frequency_hz: np.ndarray
+    psd: dict
+    lines: list
+    speed_kmh: float
+    rolling_circumference_m: float
+
+
+@dataclass
+class _Profile:
+    """One independent track irregularity and how it enters every tyre."""
+
+    name: str
+    kind: str            # spectrum of track.fra_psd
+    gains: np.ndarray    # (n_tyres,), surface displacement per m of the profile
+
+
+@dataclass
+class _Line:
+    """One deterministic line: its frequency and complex input under every tyre."""
+
+    frequency_hz: float
+    weights: np.ndarray          # (n_tyres,) complex input amplitude, m
+
+
+# --------------------------------------------------------------------------------------
+# the linear system
+# --------------------------------------------------------------------------------------
+class _LinearSystem:
+    """The linearized vehicle of one case at one speed, ready for cheap frequency sweeps.
+
+    Parameters
+    ----------
+    case : Case
+    speed_kmh : float
+    channels : list of str, optional
+        Output channels (``<sensor>_<axis>``); default every sensor's x, y, z.
+    method : {"modal", "direct"}
+        ``modal``: complex modes of the first-order form once, then
+        ``H = -omega^2 L diag(1 / (i omega - lambda)) (P + i omega Pd)``;
+        ``direct``: a batched ``numpy.linalg.solve`` per frequency (reference, and the
+        fallback when the modal matrix is ill-conditioned).
+    """
+
+    def __init__(self, case: Case, speed_kmh: float, channels=None, method: str = "modal"):
+        if not speed_kmh > 0:
+            raise ValueError(f"speed_kmh must be > 0, got {speed_kmh!r}")
+        if method not in ("modal", "direct"):
+            raise ValueError(f"method must be 'modal' or 'direct', got {method!r}")
+        self.case = case
+        self.speed_kmh = float(speed_kmh)
+        self.speed = self.speed_kmh / 3.6
+        model = static_model(case, speed_kmh)
+        self.model = model
+        tyres = model.tyres
+        self.tyre_names = list(tyres.names)
+        self.a = np.array([t.contact[0] for t in tyres.tyres])
+        self.surfaces = [t.surface for t in tyres.tyres]
+        self.driving = np.asarray(tyres.driving)
+        self.rolling_circumference = 2 * np.pi * tyres.r_roll[self.driving]
+        lin = linearize(model)
+        B, Bd = input_matrices(model)
+        if channels is None:
+            channels = [f"{s}_{ax}" for s in model.vehicle.sensors for ax in _AXES]
+        self.channels = list(channels)
+        rows = {}
+        for ch in self.channels:
+            sensor, _, axis = ch.rpartition("_")
+            if sensor not in model.vehicle.sensors or axis not in _AXES:
+                raise ValueError(f"unknown channel '{ch}' (sensors: {', '.join(model.vehicle.sensors)})")
+            if sensor not in rows:
+                rows[sensor] = sensor_matrix(model, sensor)
+        R = np.array([rows[ch.rpartition("_")[0]][_AXES.index(ch[-1])] for ch in self.channels])
+        self.M, self.C, self.K, self.R = lin.M, lin.C, lin.K, R
+        self.B, self.Bd = B, Bd
+        n = lin.M.shape[0]
+        self.n = n
+        self.method = method
+        if method == "modal":
+            Minv = np.linalg.inv(lin.M)
+            A = np.zeros((2 * n, 2 * n))
+            A[:n, n:] = np.eye(n)
+            A[n:, :n] = -Minv @ lin.K
+            A[n:, n:] = -Minv @ lin.C
+            lam, V = scipy.linalg.eig(A)
+            Vinv = np.linalg.inv(V)
+            if np.linalg.norm(V, 1) * np.linalg.norm(Vinv, 1) > 1e10:
+                self.method = "direct"     # (nearly) defective: solve per frequency instead
+            else:
+                self.lam = lam
+                self.L = R @ V[:n]                          # (n_ch, 2n)
+                modal_load = Vinv[:, n:] @ Minv             # (2n, n) per generalized force
+                self.P = (modal_load @ B, modal_load @ Bd)  # (2n, n_tyres) each
+
+    def rolling_circumference_m(self) -> float:
+        """Mean of 2 pi times the driving tyres' loaded radius, m (as ``simulate_run``)."""
+        return float(np.mean(self.rolling_circumference))
+
+    # responses -------------------------------------------------------------------------
+    def accelerations(self, frequency_hz, gains, delayed: bool = False) -> np.ndarray:
+        """Complex acceleration amplitude of every channel for input patterns.
+
+        Parameters
+        ----------
+        frequency_hz : ndarray, shape (n_f,)
+            Hz (> 0).
+        gains : ndarray, shape (n_tyres, n_pat)
+            Complex surface input under every tyre per pattern, m.
+        delayed : bool
+            Multiply tyre i's input by ``exp(i omega a_i / v)``: a track profile that
+            tyre i at longitudinal position a_i meets a_i / v earlier than the car centre.
+
+        Returns
+        -------
+        ndarray, shape (n_ch, n_f, n_pat)
+            m/s^2 per pattern.
+        """
+        f = np.asarray(frequency_hz, dtype=float).ravel()
+        G = np.asarray(gains, dtype=complex)
+        n_t, n_p = G.shape
+        w = 2 * np.pi * f
+        if self.method == "direct":
+            W = np.broadcast_to(G[:, None, :], (n_t, f.size, n_p))
+            if delayed:
+                W = W * np.exp(1j * w[None, :] * self.a[:, None] / self.speed)[:, :, None]
+            return self._direct(w, W)
+        # the tyres at one longitudinal position share their delay: aggregate them
+        if delayed:
+            pos, where = np.unique(np.round(self.a, 9), return_inverse=True)
+            S = np.zeros((pos.size, n_t))
+            S[where, np.arange(n_t)] = 1.0
+        else:
+            pos, S = np.zeros(1), np.ones((1, n_t))
+        Q = np.concatenate([np.einsum("ri,ji,ip->rpj", P, S, G) for P in self.P])   # (2 * 2n, n_p, n_pos)
+        Q = Q.reshape(-1, pos.size)
+        n2 = self.lam.size
+        out = np.empty((len(self.channels), f.size, n_p), dtype=complex)
+        block = max(1, min(_MAX_MNK // Q.size, _MAX_MNK // (self.L.size * n_p)))
+        for lo in range(0, f.size, block):
+            wb = w[lo:lo + block]
+            iw = 1j * wb
+            E = np.exp(iw[None, :] * pos[:, None] / self.speed)                      # (n_pos, n_b)
+            Z = (Q @ E).reshape(2, n2, n_p, wb.size)
+            Z = (Z[0] + iw * Z[1]) / (iw[None, None, :] - self.lam[:, None, None])   # (2n, n_p, n_b)
+            Y = (self.L @ Z.reshape(n2, -1)).reshape(-1, n_p, wb.size)
+            out[:, lo:lo + block, :] = (-(wb ** 2) * Y).transpose(0, 2, 1)
+        return out
+
+    def _direct(self, w, W) -> np.ndarray:
+        """``-omega^2 R (-omega^2 M + i omega C + K)^-1 (B + i omega Bd) W`` by batched solves."""
+        B, Bd = self.B, self.Bd
+        iw = 1j * w
+        D = -(w ** 2)[:, None, None] * self.M + iw[:, None, None] * self.C + self.K
+        F = np.einsum("ij,jfp->fip", B, W) + iw[:, None, None] * np.einsum("ij,jfp->fip", Bd, W)
+        q = np.linalg.solve(D, F)                                                   # (n_f, n, n_p)
+        return -(w ** 2)[None, :, None] * np.einsum("cj,fjp->cfp", self.R, q)
+
+
+# --------------------------------------------------------------------------------------
+# the excitation of a case
+# --------------------------------------------------------------------------------------
+def _track_profiles(case: Case, surfaces: list[str]) -> list[_Profile]:
+    """Independent irregularity profiles of the case's track and their tyre gains.
+
+    Mirrors :func:`monorail_exu.track.build_track_surfaces`: one vertical profile on
+    both running surfaces, the cross level as +-c/2, the alignment as +1 on the left and
+    -1 on the right guide surfaces (upper and lower), per level a width variation as
+    +w/2 on both sides of that level.
+    """
+    tr = case.track
+    if tr.shaker is not None or (tr.scale == 0 and tr.profile_csv is None):
+        return []
+    if tr.profile_csv is not None:
+        raise ValueError(f"{case.source}: track.profile_csv: the linear path needs a spectrum; "
+                         "a measured profile is not supported (use monorail_exu.run.simulate_run)")
+    s = np.array(surfaces)
+    out = []
+    if tr.vertical:
+        out.append(_Profile("vertical", "vertical", np.char.startswith(s, "running_").astype(float)))
+    if tr.cross_level:
+        out.append(_Profile("cross_level", "cross_level",
+                            0.5 * (s == "running_left") - 0.5 * (s == "running_right")))
+    if tr.alignment:
+        left = np.char.startswith(s, "guide_") & np.char.endswith(s, "_left")
+        right = np.char.startswith(s, "guide_") & np.char.endswith(s, "_right")
+        out.append(_Profile("alignment", "alignment", left * 1.0 - right * 1.0))
+    if tr.width_variation:
+        for level in ("upper", "lower"):
+            out.append(_Profile(f"width_{level}", "alignment", 0.5 * np.char.startswith(s, f"guide_{level}_")))
+    return out
+
+
+def _temporal_psd(case: Case, kind: str, speed: float, frequency_hz: np.ndarray) -> np.ndarray:
+    """One-sided temporal PSD of a profile seen at speed v, m^2/Hz.
+
+    ``S_t(f) = scale^2 S(Omega) 2 pi / v`` at ``Omega = 2 pi f / v`` for wavelengths
+    strictly inside ``track.wavelength_band_m``, zero elsewhere (as the generated
+    profiles of :func:`monorail_exu.track.generate_profile`).
+    """
+    tr = case.track
+    lam_min, lam_max = tr.wavelength_band_m
+    f = np.asarray(frequency_hz, dtype=float)
+    inside = (f > speed / lam_max) & (f < speed / lam_min)
+    out = np.zeros_like(f)
+    om = 2 * np.pi * f[inside] / speed
+    out[inside] = tr.scale ** 2 * fra_psd(om, kind, tr.track_class) * 2 * np.pi / speed
+    return out
+
+
+def _track_band_hz(case: Case, speed: float) -> tuple[float, float]:
+    lam_min, lam_max = case.track.wavelength_band_m
+    return speed / lam_max, speed / lam_min
+
+
+def _deterministic_lines(case: Case, system: _LinearSystem) -> list[_Line]:
+    """Wheel out-of-round harmonics and shaker sines as lines (same frequency: one line).
+
+    Out-of-round (either method): under driving tyre j ``u_j = e cos(2 pi n v t / C_j +
+    phi)`` (distance travelled, not the tyre's track position), i.e. the complex input
+    ``e exp(i phi)`` at ``f = n v / C_j``. Method 2 (``radius_deviation``) is, linearly,
+    the same input (the model adds the radius deviation to the surface input), so both
+    use the surface-input matrices. Shaker: ``A sin(2 pi f t)`` under every driving
+    tyre, the complex input ``-i A``.
+    """
+    n_t = len(system.tyre_names)
+    v = system.speed
+    names = [system.tyre_names[i] for i in system.driving]
+    raw = []
+    for h in resolve_harmonics(case.wheels, names):
+        w = np.zeros(n_t, dtype=complex)
+        w[int(system.driving[h.tyre])] = h.amplitude * np.exp(1j * h.phase)
+        raw.append(_Line(float(h.order * v / system.rolling_circumference[h.tyre]), w))
+    shaker = case.track.shaker
+    if shaker is not None:
+        for f in shaker.frequencies_hz:
+            w = np.zeros(n_t, dtype=complex)
+            w[system.driving] = -1j * shaker.amplitude_mm * 1e-3
+            raw.append(_Line(float(f), w))
+    # one line per frequency (amplitudes at one frequency add coherently)
+    merged: list[_Line] = []
+    for line in sorted(raw, key=lambda x: x.frequency_hz):
+        if merged and np.isclose(merged[-1].frequency_hz, line.frequency_hz, rtol=1e-9, atol=0.0):
+            merged[-1].weights = merged[-1].weights + line.weights
+        else:
+            merged.append(line)
+    return merged
+
+
+def _line_amplitudes(system: _LinearSystem, lines: list[_Line]) -> np.ndarray:
+    """Complex acceleration amplitude of every line, m/s^2, shape (n_ch, n_lines)."""
+    if not lines:
+        return np.zeros((len(system.channels), 0), dtype=complex)
+    f = np.array([ln.frequency_hz for ln in lines])
+    gains = np.stack([ln.weights for ln in lines], axis=1)
+    y = system.accelerations(f, gains)                  # every line at every frequency
+    return y[:, np.arange(f.size), np.arange(f.size)]
+
+
+def _random_psd(system: _LinearSystem, profiles: list[_Profile], frequency_hz: np.ndarray) -> np.ndarray:
+    """One-sided acceleration PSD per channel under the track profiles, (n_ch, n_f).
+
+    ``S_y(f) = sum_p |sum_i H_yi(omega) g_ip exp(i omega a_i / v)|^2 S_p,t(f)``: tyre i at
+    longitudinal position a_i sees profile p delayed by a_i / v (ahead of the car centre
+    for a_i > 0) with gain g_ip.
+    """
+    f = np.asarray(frequency_hz, dtype=float)
+    out = np.zeros((len(system.channels), f.size))
+    if not profiles or f.size == 0:
+        return out
+    v = system.speed
+    gains = np.stack([p.gains for p in profiles], axis=1)                     # (n_t, n_p)
+    H = system.accelerations(f, gains, delayed=True)                          # (n_ch, n_f, n_p)
+    S = np.stack([_temporal_psd(system.case, p.kind, v, f) for p in profiles], axis=1)  # (n_f, n_p)
+    return np.einsum("cfp,fp->cf", np.abs(H) ** 2, S)
+
+
+# --------------------------------------------------------------------------------------
+# Sperling index: expectation of the GB 5599 spectral estimator
+# --------------------------------------------------------------------------------------
+def _fejer(delta_bins, n: int) -> np.ndarray:
+    """|D|^2 of the normalized rectangular-window (Dirichlet) kernel of n samples.
+
+    ``D(delta) = sin(pi delta) / (n sin(pi delta / n))`` with ``delta`` the frequency
+    offset in DFT bins; 1 at delta = 0 (mod n).
+    """
+    d = np.asarray(delta_bins, dtype=float)
+    den = n * np.sin(np.pi * d / n)
+    num = np.sin(np.pi * d)
+    small = np.abs(den) < 1e-12
+    out = np.where(small, 1.0, num / np.where(small, 1.0, den))
+    return out * out
+
+
+def _rice_moments(nu, ms):
+    """E[A^3] and E[A^6] of A = |nu + Z|, Z circular complex Gaussian with E|Z|^2 = ms.
+
+    ``E[A^3] = ms^1.5 Gamma(5/2) 1F1(-3/2; 1; -nu^2/ms)`` (Rice 1945, part III; Rayleigh
+    ``1.329 ms^1.5`` for nu = 0) and ``E[A^6] = nu^6 + 9 nu^4 ms + 18 nu^2 ms^2 +
+    6 ms^3``; ``nu^3`` and ``nu^6`` for ms = 0.
+    """
+    nu = np.asarray(nu, dtype=float)
+    ms = np.asarray(ms, dtype=float)
+    nu2 = nu * nu
+    pos = ms > 0
+    safe = np.where(pos, ms, 1.0)
+    m3 = np.where(pos, safe ** 1.5 * RAYLEIGH_THIRD_MOMENT * hyp1f1(-1.5, 1.0, -nu2 / safe), nu2 * nu)
+    m6 = nu2 ** 3 + 9 * nu2 ** 2 * ms + 18 * nu2 * ms ** 2 + 6 * ms ** 3
+    return m3, m6
+
+
+def sperling_expectation(frequency_hz, random_ms, deterministic_amplitude=0.0, direction="vertical",
+                         statistic="mean"):
+    """Expected GB 5599 spectral Sperling index of one segment from per-line statistics.
+
+    The estimator of :func:`monorail_exu.analysis.sperling.sperling_index` (rectangular
+    window) is ``W = 0.896 S^0.1``, ``S = sum_k A_k^3 F(f_k) / f_k`` with ``A_k`` the
+    peak amplitude of line k in cm/s^2. Per line ``A_k = |nu_k + Z_k|``: a deterministic
+    part ``nu_k`` plus a circular complex Gaussian random part with ``E|Z_k|^2 =
+    random_ms``, i.e. a Rice amplitude (Rayleigh for nu_k = 0: ``E[A^3] = 1.329
+    E[A^2]^1.5``); the lines are taken as independent.
+
+    Parameters
+    ----------
+    frequency_hz : array_like, shape (n_k,)
+        Line frequencies f_k, Hz (> 0).
+    random_ms : array_like, shape (n_k,)
+        E[A_k^2] of the random part, (m/s^2)^2 (``2 S(f_k) / T`` for a smooth one-sided
+        PSD S and segment length T).
+    deterministic_amplitude : array_like, shape (n_k,) or float
+        nu_k, peak amplitude of the deterministic part in line k, m/s^2.
+    direction : {"vertical", "lateral"}
+        F(f) of :func:`~monorail_exu.analysis.sperling.sperling_weighting`.
+    statistic : {"mean", "of_mean"}
+        ``mean``: E[W], what the mean of W over many segments estimates; S is
+        approximated by a Gamma variable with its exact mean and variance
+        (Satterthwaite), ``E[S^0.1] = theta^0.1 Gamma(kappa + 0.1) / Gamma(kappa)``,
+        ``kappa = E[S]^2 / Var S``, ``theta = Var S / E[S]``. ``of_mean``:
+        ``0.896 E[S]^0.1``, the W of the expected cubic sum, larger by Jensen's
+        inequality: by 1-2 % for a purely random response (the study vehicle's lateral
+        channels), by < 0.1 % where an out-of-round line dominates (vertical).
+
+    Returns
+    -------
+    float
+        Sperling index W (dimensionless).
+
+    Notes
+    -----
+    GB 5599-85 / GB/T 5599-2019 spectral form, ``domain.md`` section 1.1; Rice moments:
+    S. O. Rice, Bell Syst. Tech. J. 24 (1945), part III. Checked against a Monte-Carlo
+    mean of :func:`~monorail_exu.analysis.sperling.sperling_index` (within 0.15 %).
+    """
+    f = np.asarray(frequency_hz, dtype=float)
+    ms = np.broadcast_to(np.asarray(random_ms, dtype=float), f.shape)
+    nu = np.broadcast_to(np.asarray(deterministic_amplitude, dtype=float), f.shape)
+    if np.any(f <= 0) or np.any(ms < 0) or np.any(nu < 0):
+        raise ValueError("frequency_hz must be > 0, random_ms and deterministic_amplitude >= 0")
+    if statistic not in ("mean", "of_mean"):
+        raise ValueError(f"statistic must be 'mean' or 'of_mean', got {statistic!r}")
+    w = _CM3 * np.asarray(sperling_weighting(f, direction)) / f
+    m3, m6 = _rice_moments(nu, ms)
+    mu = float(np.sum(w * m3))
+    if mu <= 0:
+        return 0.0
+    if statistic == "of_mean":
+        return float(SPERLING_CONSTANT_CM * mu ** 0.1)
+    var = float(np.sum(w * w * np.maximum(m6 - m3 * m3, 0.0)))
+    if var <= 1e-14 * mu * mu:
+        return float(SPERLING_CONSTANT_CM * mu ** 0.1)
+    kappa = mu * mu / var
+    theta = var / mu
+    return float(SPERLING_CONSTANT_CM * theta ** 0.1 * np.exp(gammaln(kappa + 0.1) - gammaln(kappa)))
+
+
+@dataclass
+class _Grid:
+    """Quadrature of the random part on the grid ``f_l = l df``, ``df = 1 / (m T)``.
+
+    The cells ``[f_l - df/2, f_l + df/2]`` are cut at the track band's edges and at the
+    metric band's edges (0.5 Hz, min(40 Hz, fs / 2)); every piece is evaluated at its
+    midpoint (midpoint rule, second order also at the band edges) and placed at its
+    cell's index l for the convolution with Fejer's kernel.
+    """
+
+    n_seg: int            # samples per Sperling segment
+    m: int                # oversampling
+    df: float             # Hz
+    index: np.ndarray     # l of each piece
+    f: np.ndarray         # midpoint of each piece, Hz
+    weight: np.ndarray    # length of each piece, Hz
+    in_band: np.ndarray   # piece inside the metric band (RMS)
+
+
+def _grid(fs: float, f_lo: float, f_hi: float, m: int = GRID_OVERSAMPLING) -> _Grid:
+    n_seg = int(round(SPERLING_SEGMENT_S * fs))
+    df = fs / (m * n_seg)
+    f_hi = min(f_hi, fs / 2)
+    if not f_hi > f_lo:
+        empty = np.zeros(0)
+        return _Grid(n_seg, m, df, np.zeros(0, int), empty, empty, np.zeros(0, bool))
+    fmin, fmax = SPERLING_BAND_HZ[0], min(SPERLING_BAND_HZ[1], fs / 2)
+    edges = (np.arange(np.floor(f_lo / df + 0.5), np.ceil(f_hi / df - 0.5) + 1) + 0.5) * df
+    cuts = [x for x in (fmin, fmax) if f_lo < x < f_hi]
+    edges = np.unique(np.concatenate(([f_lo, f_hi], cuts, edges[(edges > f_lo) & (edges < f_hi)])))
+    mid = 0.5 * (edges[:-1] + edges[1:])
+    index = np.floor(mid / df + 0.5).astype(int)
+    return _Grid(n_seg, m, df, index, mid, np.diff(edges), (mid >= fmin) & (mid <= fmax))
+
+
+def _sperling_lines(fs: float, n_seg: int) -> tuple[np.ndarray, np.ndarray]:
+    """DFT lines k and frequencies f_k = k fs / N evaluated by ``flat_metrics``'s Sperling."""
+    fmin, fmax = SPERLING_BAND_HZ[0], min(SPERLING_BAND_HZ[1], fs / 2)
+    k = np.arange(1, n_seg // 2 + 1)
+    f = np.fft.rfftfreq(n_seg, 1.0 / fs)[1:]
+    keep = (f >= fmin) & (f <= fmax)
+    return k[keep], f[keep]
+
+
+def _random_line_ms(grid: _Grid, psd: np.ndarray, k: np.ndarray) -> np.ndarray:
+    """E[A_k^2] of the random part in the lines k of an N-sample rectangular window.
+
+    ``E[A_k^2] = 2 integral S(f) (|D(f - f_k)|^2 + |D(f + f_k)|^2) df`` (the expected
+    periodogram: the PSD convolved with Fejer's kernel, Percival & Walden ch. 6),
+    as a circular convolution on the grid by FFT; ``2 S(f_k) / T`` for a smooth S.
+
+    Parameters
+    ----------
+    psd : ndarray, shape (n_ch, n_grid)
+        One-sided PSD on ``grid.f``, (m/s^2)^2/Hz.
+    """
+    n_ch = psd.shape[0]
+    if grid.f.size == 0:
+        return np.zeros((n_ch, k.size))
+    size = grid.m * grid.n_seg
+    two_sided = np.zeros((n_ch, size))
+    half = 0.5 * psd * grid.weight[None, :]
+    np.add.at(two_sided, (slice(None), grid.index % size), half)
+    np.add.at(two_sided, (slice(None), (-grid.index) % size), half)
+    kernel = _fejer(np.arange(size) / grid.m, grid.n_seg)
+    conv = np.fft.irfft(np.fft.rfft(two_sided, axis=1) * np.fft.rfft(kernel)[None, :], n=size, axis=1)
+    return 4.0 * np.maximum(conv[:, k * grid.m], 0.0)
+
+
+def _deterministic_line_amplitude(lines_f: np.ndarray, amplitudes: np.ndarray, f_k: np.ndarray,
+                                  n_seg: int, fs: float) -> np.ndarray:
+    """nu_k per channel: the deterministic lines' peak amplitude in every DFT line.
+
+    A sine of amplitude a at f0 shows ``a |D(f_k - f0)|`` in line k (rectangular window,
+    D the Dirichlet kernel); its negative-frequency image ``a |D(f_k + f0)|`` and other
+    lines are added in power (their relative phase changes from segment to segment).
+
+    Parameters
+    ----------
+    lines_f : ndarray, shape (n_lines,)
+    amplitudes : ndarray, shape (n_ch, n_lines)
+        |complex amplitude|, m/s^2.
+    """
+    if lines_f.size == 0:
+        return np.zeros((amplitudes.shape[0], f_k.size))
+    T = n_seg / fs
+    kern = (_fejer((f_k[:, None] - lines_f[None, :]) * T, n_seg)
+            + _fejer((f_k[:, None] + lines_f[None, :]) * T, n_seg))      # (n_k, n_lines)
+    return np.sqrt((amplitudes ** 2) @ kern.T)
+
+
+# --------------------------------------------------------------------------------------
+# public API
+# --------------------------------------------------------------------------------------
+def _study_channels(case: Case) -> list[str]:
+    sensors = case.vehicle.sensors
+    return [ch for ch in STUDY_CHANNELS if ch.rpartition("_")[0] in sensors]
+
+
+def linear_run_metrics(case: Case, speed_kmh: float) -> dict:
+    """The metrics of :func:`monorail_exu.metrics.flat_metrics` from the linear model.
+
+    Parameters
+    ----------
+    case : Case
+        Track spectrum, wheel out-of-round (or shaker) and vehicle; the output rate
+        ``run.sample_rate_hz`` sets the Sperling band's upper limit (min(40, fs / 2)).
+    speed_kmh : float
+        Running speed, km/h.
+
+    Returns
+    -------
+    dict
+        Exactly the keys of ``flat_metrics``: ``rolling_circumference_m`` (m),
+        ``oor_frequency_hz`` (v / C, Hz), and per channel of
+        :data:`~monorail_exu.metrics.STUDY_CHANNELS` the vehicle has:
+
+        * ``<ch>.rms``: ``sqrt(integral of S over 0.5-40 Hz + sum of a^2/2 of the lines
+          in that band)``, m/s^2;
+        * ``<ch>.oor_amplitude``: peak amplitude of the line at v / C (order 1), m/s^2
+          (0 without out-of-round);
+        * ``<ch>.sperling`` (car-body channels; vertical for ``_z``, lateral for
+          ``_y``): E[W] of the GB 5599 spectral estimator with 5 s rectangular
+          segments, lines f_k = k / T in 0.5-40 Hz (see :func:`sperling_expectation`;
+          random part per line from the expected periodogram, the deterministic lines
+          through the Dirichlet kernel).
+
+    Notes
+    -----
+    One linearization; the random part is evaluated on a 1 / (4 T) = 0.05 Hz grid over
+    the track band. Assumes the linear regime (no tyre lift-off). The time-domain mean of
+    W over segments (and seeds) estimates E[W]; W of the expected spectrum would be 1-2 %
+    higher for a purely random response (``statistic="of_mean"`` of
+    :func:`sperling_expectation`). Checked against :func:`monorail_exu.run.simulate_run`
+    in ``tests/integration/test_frequency.py``.
+    """
+    channels = _study_channels(case)
+    system = _LinearSystem(case, speed_kmh, channels)
+    return _metrics(case, system)
+
+
+def _metrics(case: Case, system: _LinearSystem) -> dict:
+    v = system.speed
+    fs = float(case.run.sample_rate_hz)
+    circumference = system.rolling_circumference_m()
+    f_oor = oor_frequency_hz(system.speed_kmh, circumference)
+    fmin, fmax = SPERLING_BAND_HZ[0], min(SPERLING_BAND_HZ[1], fs / 2)
+
+    profiles = _track_profiles(case, system.surfaces)
+    f_lo, f_hi = _track_band_hz(case, v)
+    grid = _grid(fs, f_lo, f_hi) if profiles else _grid(fs, 1.0, 0.0)
+    psd = _random_psd(system, profiles, grid.f)                         # (n_ch, n_grid)
+    mean_square = psd @ (grid.weight * grid.in_band)
+
+    lines = _deterministic_lines(case, system)
+    A = _line_amplitudes(system, lines)                                  # (n_ch, n_lines)
+    lines_f = np.array([ln.frequency_hz for ln in lines])
+    in_band = (lines_f >= fmin) & (lines_f <= fmax)
+    mean_square = mean_square + 0.5 * np.sum(np.abs(A[:, in_band]) ** 2, axis=1)
+    at_oor = np.isclose(lines_f, f_oor, rtol=1e-9, atol=0.0)
+    oor = np.abs(A[:, at_oor].sum(axis=1))
+
+    k, f_k = _sperling_lines(fs, grid.n_seg)
+    ms_k = _random_line_ms(grid, psd, k)
+    nu_k = _deterministic_line_amplitude(lines_f, np.abs(A), f_k, grid.n_seg, fs)
+
+    row = {"rolling_circumference_m": circumference, "oor_frequency_hz": f_oor}
+    for c, name in enumerate(system.channels):
+        row[f"{name}.rms"] = float(np.sqrt(mean_square[c]))
+        row[f"{name}.oor_amplitude"] = float(oor[c])
+        if name.startswith("carbody_"):
+            direction = "vertical" if name.endswith("_z") else "lateral"
+            row[f"{name}.sperling"] = sperling_expectation(f_k, ms_k[c], nu_k[c], direction)
+    return row
+
+
+def linear_response(case: Case, speed_kmh: float, frequency_hz=None) -> LinearResponse:
+    """PSD of the random part and the deterministic lines of every sensor channel.
+
+    Parameters
+    ----------
+    case : Case
+    speed_kmh : float
+        km/h.
+    frequency_hz : array_like, optional
+        Frequencies of the PSD, Hz (> 0); default 0.1-50 Hz in steps of 0.025 Hz.
+
+    Returns
+    -------
+    LinearResponse
+        ``psd`` per channel ``<sensor>_<x|y|z>`` in (m/s^2)^2/Hz (the track part,
+        ``S_y = sum_p |H_y,p|^2 S_p,t``), ``lines`` with the complex amplitudes in m/s^2.
+    """
+    f = np.arange(0.1, 50.0 + 1e-9, 0.025) if frequency_hz is None else np.asarray(frequency_hz, dtype=float)
+    if f.ndim != 1 or np.any(f <= 0) or not np.all(np.isfinite(f)):
+        raise ValueError("frequency_hz must be a 1-D array of finite frequencies > 0 Hz")
+    system = _LinearSystem(case, speed_kmh)
+    profiles = _track_profiles(case, system.surfaces)
+    psd = _random_psd(system, profiles, f)
+    lines = _deterministic_lines(case, system)
+    A = _line_amplitudes(system, lines)
+    out_lines = [(ln.frequency_hz, {ch: complex(A[c, j]) for c, ch in enumerate(system.channels)})
+                 for j, ln in enumerate(lines)]
+    return LinearResponse(f, {ch: psd[c] for c, ch in enumerate(system.channels)}, out_lines,
+                          system.speed_kmh, system.rolling_circumference_m())
+
+
+def _select_tyres(names: list[str], kinds, tyres) -> np.ndarray:
+    """Indices of the tyres a selection names (see :func:`transfer_function`)."""
+    items = [tyres] if isinstance(tyres, str) else list(tyres)
+    driving = [n for n, k in zip(names, kinds) if k == "driving"]
+    out: set[int] = set()
+    for item in items:
+        if item == "driving":
+            out |= {i for i, k in enumerate(kinds) if k == "driving"}
+        elif item == "all":
+            out |= set(range(len(names)))
+        elif item in names:
+            out.add(names.index(item))
+        else:
+            try:
+                group = tyre_group(item, driving)
+            except ValueError:
+                group = []
+            if not group:
+                raise ValueError(f"unknown tyre selection '{item}': use driving, all, bogie_<front|rear>, "
+                                 "axle_<front|rear>_<1|2> or tyre names")
+            out |= {names.index(driving[j]) for j in group}
+    return np.array(sorted(out), dtype=int)
+
+
+def transfer_function(case: Case, speed_kmh: float, frequency_hz, channel: str, tyres="driving") -> np.ndarray:
+    """Acceleration of a channel per m of in-phase surface input under selected tyres.
+
+    Parameters
+    ----------
+    case : Case
+        Only its vehicle is used.
+    speed_kmh : float
+        km/h (the tyre slip damping C_alpha / v depends on it).
+    frequency_hz : float or array_like
+        Hz (> 0).
+    channel : str
+        ``<sensor>_<x|y|z>``, e.g. ``carbody_front_z``.
+    tyres : str or list of str
+        ``driving`` (default), ``all``, a group of :func:`monorail_exu.wheels.tyre_group`
+        (``bogie_front``, ``axle_rear_1``, ...) or tyre names of
+        :func:`monorail_exu.layout.tyre_layout`; the same input ``u(t)`` along each
+        selected tyre's outward normal, no time delay.
+
+    Returns
+    -------
+    ndarray of complex, shape of ``frequency_hz``
+        ``H(f) = -omega^2 R (-omega^2 M + i omega C + K)^-1 (B + i omega Bd) s`` with s
+        the selection vector, (m/s^2)/m.
+    """
+    f = np.asarray(frequency_hz, dtype=float)
+    if np.any(f <= 0) or not np.all(np.isfinite(f)):
+        raise ValueError("frequency_hz must be finite and > 0 Hz")
+    system = _LinearSystem(case, speed_kmh, [channel])
+    kinds = [t.kind for t in system.model.tyres.tyres]
+    sel = _select_tyres(system.tyre_names, kinds, tyres)
+    w = np.zeros((len(system.tyre_names), 1))
+    w[sel, 0] = 1.0
+    H = system.accelerations(f.ravel(), w)[0, :, 0]
+    return H.reshape(f.shape)
