@@ -129,19 +129,19 @@ class RollingTyreSet:
 
     def _jacobians(self):
         n, nq = self.n, self.n_q
-        J_n = np.zeros((n, nq))
-        J_s = np.zeros((n, nq))
-        G_s = np.zeros((n, nq))
-        J_x = np.zeros((n, nq))
-        ex = np.array([1.0, 0.0, 0.0])
+        bogie = np.array([t.bogie for t in self.tyres])
+        arm = np.array([t.contact for t in self.tyres]) - self.cog[bogie]
+        ex = np.tile([1.0, 0.0, 0.0], (n, 1))
+        normal = np.array([t.normal for t in self.tyres])
+        slip_axis = np.array([t.slip_axis for t in self.tyres])
+        rows = np.arange(n)[:, None]
+        cols = 6 * bogie[:, None] + np.arange(6)[None, :]
+        J_n, J_s, G_s, J_x = (np.zeros((n, nq)) for _ in range(4))
+        for J, e in ((J_n, normal), (J_s, slip_axis), (J_x, ex)):
+            J[rows, cols] = np.hstack([e, np.cross(arm, e)])
+        # the slip axis turns with the bogie: its heading adds v (theta x s0).x
+        G_s[rows, cols[:, 3:]] = np.cross(slip_axis, ex)
         for i, t in enumerate(self.tyres):
-            b = 6 * t.bogie
-            r = t.contact - self.cog[t.bogie]
-            for J, e in ((J_n, t.normal), (J_s, t.slip_axis), (J_x, ex)):
-                J[i, b:b + 3] = e
-                J[i, b + 3:b + 6] = np.cross(r, e)
-            # the slip axis turns with the bogie: its heading adds v (theta x s0).x
-            G_s[i, b + 3:b + 6] = np.cross(t.slip_axis, ex)
             if t.spin_index >= 0:
                 J_x[i, 6 * self.n_bogies + t.spin_index] = -t.rolling_radius
         return J_n, J_s, G_s, J_x
