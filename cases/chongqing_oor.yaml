@@ -1,8 +1,9 @@
 # The study's main case: the baseline plus 6 mm eccentricity on every driving
 # tyre, in phase (method 1 of the study: an equivalent irregularity under each tyre).
 # 6 mm is large for this vehicle: near 60 km/h the out-of-round frequency meets the
-# bogie bounce (about 5.4 Hz) and the driving tyres lift off briefly; metrics.json
-# reports for how long (tyre_liftoff_s).
+# bogie bounce (about 5.4 Hz) and the driving tyres' load swings by about half of its
+# static 41.7 kN. They keep contact; from about 14 mm at 60 km/h they lift off, and
+# metrics.json then reports for how long (tyre_liftoff_s).
 format: monorail-case/1
 name: chongqing_oor
 description: Chongqing monorail, modified FRA class-6 track, 6 mm wheel eccentricity on all driving tyres

@@ -105,6 +105,9 @@ def build_parser() -> argparse.ArgumentParser:
     from .reproduce import add_reproduce_parser
     from .synth import add_synth_parser
 
+    from .study import add_study_parser
+
+    add_study_parser(sub)
     add_reproduce_parser(sub)
     add_synth_parser(sub)
     return p
