@@ -314,12 +314,12 @@ def fig02_irregularity(case: Case) -> tuple[Figure, dict]:
     speed = 60 / 3.6
     surfaces = track_surfaces_for(case.with_overrides({"track.start_position_m": 0.0}), speed, 12.0)
     x = np.linspace(0.0, 150.0, 3001)
-    names = [("guide_upper_left", "(a) upper left guide surface"), ("guide_lower_left", "(b) lower left guide surface"),
-             ("guide_upper_right", "(c) upper right guide surface"), ("guide_lower_right", "(d) lower right guide surface"),
+    names = [("guide_upper_left", "(a) upper left guide surface"), ("guide_upper_right", "(c) upper right guide surface"),
+             ("guide_lower_left", "(b) lower left guide surface"), ("guide_lower_right", "(d) lower right guide surface"),
              ("running_left", "(e) left running surface"), ("running_right", "(f) right running surface")]
     fig, axes = _fig(3, 2, (10, 8))
     data = {"position_m": x}
-    for ax, (name, title) in zip(axes.T.ravel(), names):
+    for ax, (name, title) in zip(axes.ravel(), names):
         z, _ = surfaces.displacement(name, x)
         data[f"{name}_mm"] = z * 1e3
         ax.plot(x, z * 1e3, lw=0.7)
@@ -505,8 +505,10 @@ def fig13_plot(params: list[dict], case: Case, speed_kmh: float) -> Figure:
 
 def fig14_plot(rows: list[dict]) -> Figure:
     fig, axes = _fig(1, 3, (13, 4))
-    titles = {"car_body.mass": "(a) car-body mass", "bogie.mass": "(a) bogie-frame mass",
-              "air_spring.vertical_stiffness": "(b) air-spring vertical stiffness"}
+    from matplotlib.ticker import NullFormatter, ScalarFormatter
+
+    titles = {"car_body.mass": "car-body mass", "bogie.mass": "bogie-frame mass",
+              "air_spring.vertical_stiffness": "air-spring vertical stiffness"}
     for ax, key in zip(axes[0], SCALED_KEYS):
         for v in SPEEDS_KMH:
             sel = sorted((r for r in rows if r["parameter"] == key and r["speed_kmh"] == v), key=lambda r: r["factor"])
@@ -516,6 +518,8 @@ def fig14_plot(rows: list[dict]) -> Figure:
         ax.set_xlabel("scaling [%]")
         ax.set_ylabel("amplitude at v/C relative to nominal")
         ax.set_yscale("log")
+        ax.yaxis.set_major_formatter(ScalarFormatter())
+        ax.yaxis.set_minor_formatter(NullFormatter())
         ax.grid(True, alpha=0.3, which="both")
         ax.legend(fontsize=8)
     fig.suptitle("Fig. 14: car-body vertical amplitude at the out-of-round frequency, parameters scaled 20-200 % "

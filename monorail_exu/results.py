@@ -34,6 +34,9 @@ def staged_folder(out: Path, force: bool = False):
     check_target(out, force)
     out.parent.mkdir(parents=True, exist_ok=True)
     tmp = Path(tempfile.mkdtemp(prefix=f".{out.name}.partial-", dir=out.parent))
+    umask = os.umask(0)
+    os.umask(umask)
+    os.chmod(tmp, 0o777 & ~umask)   # mkdtemp makes it private; a results folder is not
     try:
         yield tmp
     except BaseException:
