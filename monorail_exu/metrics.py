@@ -3,7 +3,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .analysis.comfort import en12299_mean_comfort
+from .analysis.comfort import en12299_mean_comfort, iso2631_weighted_rms
 from .analysis.spectra import amplitude_spectrum, dominant_peak
 from .analysis.sperling import sperling_grade, sperling_index
 from .response import Response
@@ -14,8 +14,9 @@ DOMINANT_BAND_HZ = (0.5, 40.0)
 
 def channel_metrics(acc: np.ndarray, fs: float, channel: str) -> dict:
     """RMS (m/s^2), dominant frequency (Hz) and its amplitude (m/s^2) of one channel;
-    for car-body z and y channels also the Sperling index (GB 5599, 5 s segments,
-    spectral method) and its grade.
+    for car-body channels also the ISO 2631-1 weighted RMS (m/s^2; Wk vertical, Wd
+    horizontal), and for car-body z and y channels the Sperling index (GB 5599, 5 s
+    segments, spectral method) and its grade.
     """
     acc = np.asarray(acc, dtype=float)
     f, a = amplitude_spectrum(acc, fs, window="hann")
@@ -24,6 +25,8 @@ def channel_metrics(acc: np.ndarray, fs: float, channel: str) -> dict:
     out = {"rms": float(np.sqrt(np.mean((acc - acc.mean()) ** 2))),
            "dominant_frequency_hz": float(f_dom), "dominant_amplitude": float(a_dom)}
     body, _, axis = channel.split("_")
+    if body == "carbody":
+        out["iso2631_weighted_rms"] = iso2631_weighted_rms(acc, fs, axis=axis)
     if body == "carbody" and axis in ("y", "z"):
         direction = "vertical" if axis == "z" else "lateral"
         w = sperling_index(acc, fs, direction=direction, segment_s=5.0, fmax=min(40.0, fs / 2))

@@ -13,8 +13,9 @@ def validate_file(path: str | Path) -> str:
     """Validate a file by its ``format:`` key; return the kind found.
 
     Case files (``monorail-case/1``), study files (``monorail-study/1``), measured
-    data sets (``monorail-measurement/1``: the folder or its manifest) and vehicle
-    files (no ``format`` key; recognised by ``car_body``).
+    data sets (``monorail-measurement/1``: the folder or its manifest), vehicle
+    files (no ``format`` key; recognised by ``car_body``) and measured track
+    profiles (``.csv``).
 
     Raises
     ------
@@ -22,6 +23,11 @@ def validate_file(path: str | Path) -> str:
         One line per problem.
     """
     path = Path(path)
+    if path.suffix.lower() == ".csv":
+        from .track import read_profile_csv
+
+        read_profile_csv(path)
+        return "track profile (position_m, elevation_m)"
     if path.is_dir():
         from .measurement import read_measurement
 

@@ -25,7 +25,8 @@ def test_every_case_runs_in_smoke_mode(case, tmp_path):
     metrics = json.loads((out / "metrics.json").read_text())
     run = next(iter(metrics["runs"].values()))
     assert run["real_time_factor"] > 0 and run["solver_wall_s"] > 0
-    assert {"rms", "dominant_frequency_hz"} <= set(run["channels"]["carbody_front_z"])
+    assert {"rms", "dominant_frequency_hz", "iso2631_weighted_rms"} <= set(run["channels"]["carbody_front_z"])
+    assert "carbody_front" in run["en12299_nmv"]
     assert "sperling" in run["channels"]["carbody_front_z"]
     assert not [p for p in tmp_path.iterdir() if p.name.startswith(".")]   # no staging left over
 
@@ -74,6 +75,12 @@ def test_solver_failure_leaves_nothing(tmp_path, capsys, monkeypatch):
 def test_validate_dispatches_on_format(tmp_path, capsys):
     assert main(["validate", str(CASES / "chongqing_oor.yaml")]) == 0
     assert main(["validate", str(CASES / "vehicles" / "chongqing-l2.yaml")]) == 0
+    profile = tmp_path / "profile.csv"
+    profile.write_text("position_m,elevation_m\n0,0\n1,0.001\n2,0.0\n")
+    assert main(["validate", str(profile)]) == 0
+    profile.write_text("position_m,elevation_m\n0,0\n1,0.001\n0.5,0.0\n")
+    assert main(["validate", str(profile)]) == 2
+    assert "line 4" in capsys.readouterr().err
     bad = tmp_path / "x.yaml"
     bad.write_text("format: monorail-nothing/1\n")
     assert main(["validate", str(bad)]) == 2
