@@ -29,7 +29,7 @@ from exudyn.itemInterface import (LoadMassProportional, MarkerBodyMass, MarkerBo
                                   SensorObject)
 
 from .excitation import TyreInputs, ramp
-from .layout import (air_spring_points, bogie_cogs, carbody_cog, sensor_body, traction_link_points,
+from .layout import (BOGIES, air_spring_points, bogie_cogs, carbody_cog, sensor_body, traction_link_points,
                      tyre_layout)
 from .tyres import RollingTyreSet
 from .vehicle import Vehicle
@@ -87,9 +87,12 @@ class Model:
         return 2 * np.pi * self.tyres.r_roll[self.tyres.has_spin]
 
 
-def _rigid_body(mbs, mass, inertia, position):
+def _rigid_body(mbs, mass, inertia, position, gravity):
+    """A rigid body (Tait-Bryan node) at its centre of gravity, with its weight."""
     node = mbs.AddNode(NodeRigidBodyRxyz(referenceCoordinates=[*position, 0.0, 0.0, 0.0]))
     body = mbs.AddObject(ObjectRigidBody(mass=mass, inertia=[*inertia, 0.0, 0.0, 0.0], nodeNumber=node))
+    mbs.AddLoad(LoadMassProportional(markerNumber=mbs.AddMarker(MarkerBodyMass(bodyNumber=body)),
+                                     loadVector=[0.0, 0.0, -gravity]))
     return node, body
 
 
@@ -123,74 +126,22 @@ def build_model(vehicle: Vehicle, speed_kmh: float, inputs: TyreInputs, harmonic
         single tyres another radius (a worn tyre).
     """
     speed = speed_kmh / 3.6
-    g = vehicle.gravity
     SC = exu.SystemContainer()
     mbs = SC.AddSystem()
-
-    c_pos = carbody_cog(vehicle)
+    c_pos, b_pos = carbody_cog(vehicle), bogie_cogs(vehicle)
     cb = vehicle.car_body
-    nC, oC = _rigid_body(mbs, cb.mass, cb.inertia, c_pos)
-    b_pos = bogie_cogs(vehicle)
-    bogie_nodes, bogie_bodies = [], []
-    for p in b_pos:
-        n, o = _rigid_body(mbs, vehicle.bogie.mass, vehicle.bogie.inertia, p)
-        bogie_nodes.append(n)
-        bogie_bodies.append(o)
-    for body in [oC, *bogie_bodies]:
-        mbs.AddLoad(LoadMassProportional(markerNumber=mbs.AddMarker(MarkerBodyMass(bodyNumber=body)),
-                                         loadVector=[0.0, 0.0, -g]))
-
-    a = vehicle.air_spring
-    spring_load = cb.mass * g / (vehicle.bogie.count * a.per_bogie)
-    spring_sensors = {}
-    for i, (b, point) in enumerate(air_spring_points(vehicle)):
-        obj = _spring(mbs, bogie_bodies[b], b_pos[b], oC, c_pos, point,
-                      (a.longitudinal_stiffness, a.lateral_stiffness, a.vertical_stiffness),
-                      (a.longitudinal_damping, a.lateral_damping, a.vertical_damping),
-                      offset=(0.0, 0.0, spring_load / a.vertical_stiffness))
-        side = "left" if point[1] > 0 else "right"
-        name = f"air_spring_{('front', 'rear')[b]}_{side}"
-        spring_sensors[name] = mbs.AddSensor(SensorObject(
-            objectNumber=obj, outputVariableType=exu.OutputVariableType.Displacement,
-            storeInternal=True, writeToFile=False))
-    t = vehicle.traction_link
-    for b, point in traction_link_points(vehicle):
-        _spring(mbs, bogie_bodies[b], b_pos[b], oC, c_pos, point,
-                (t.longitudinal_stiffness, 0.0, 0.0), (t.longitudinal_damping, 0.0, 0.0))
-
-    # very soft restraint of the car's mean longitudinal position (far below 0.1 Hz)
-    w_r = 2 * np.pi * vehicle.mean_position_restraint_hz
-    ground = mbs.AddObject(ObjectGround(referencePosition=[0.0, 0.0, 0.0]))
-    _spring(mbs, ground, np.zeros(3), oC, c_pos, c_pos, (vehicle.total_mass * w_r**2, 0.0, 0.0), (0.0, 0.0, 0.0))
-
+    nC, oC = _rigid_body(mbs, cb.mass, cb.inertia, c_pos, vehicle.gravity)
+    bogies = [_rigid_body(mbs, vehicle.bogie.mass, vehicle.bogie.inertia, p, vehicle.gravity) for p in b_pos]
+    bogie_nodes = [n for n, _ in bogies]
+    bogie_bodies = [o for _, o in bogies]
+    spring_sensors = _add_air_springs(mbs, vehicle, oC, bogie_bodies)
+    _add_traction_links(mbs, vehicle, oC, bogie_bodies)
+    _add_mean_position_restraint(mbs, vehicle, oC)
     specs = tyre_specs if tyre_specs is not None else tyre_layout(vehicle)
     tyres = RollingTyreSet(specs, n_bogies=len(b_pos), cog=b_pos, speed=speed)
-    nS = mbs.AddNode(NodeGenericODE2(referenceCoordinates=[0.0] * tyres.n_spin,
-                                     initialCoordinates=[0.0] * tyres.n_spin,
-                                     initialCoordinates_t=[0.0] * tyres.n_spin,
-                                     numberOfODE2Coordinates=tyres.n_spin))
-    K_lin, C_lin = tyres.linearization()
-    M = np.zeros((tyres.n_q, tyres.n_q))
-    K_restraint = np.zeros_like(M)
-    spin = slice(6 * len(b_pos), tyres.n_q)
-    J = vehicle.driving_tyre.spin_inertia
-    M[spin, spin] = np.eye(tyres.n_spin) * J
-    K_restraint[spin, spin] = np.eye(tyres.n_spin) * J * w_r**2
-    zero = np.zeros(tyres.n_q)
-    f0 = tyres.forces(zero, zero, np.zeros(tyres.n), np.zeros(tyres.n))
-    oT = mbs.AddObject(ObjectGenericODE2(nodeNumbers=[*bogie_nodes, nS], massMatrix=M,
-                                         stiffnessMatrix=K_lin + K_restraint, dampingMatrix=C_lin,
-                                         forceVector=list(f0)))
-
+    oT, nS, K_lin, C_lin = _add_tyres(mbs, vehicle, tyres, bogie_nodes)
     bending = _add_bending_mode(mbs, vehicle, nC, bogie_nodes) if cb.bending.enabled else None
-
-    sensors = {}
-    for name, position in vehicle.sensors.items():
-        body, b = sensor_body(name)
-        obj, ref = (oC, c_pos) if body == "carbody" else (bogie_bodies[b], b_pos[b])
-        sensors[name] = mbs.AddSensor(SensorBody(
-            bodyNumber=obj, localPosition=list(np.asarray(position) - ref),
-            outputVariableType=exu.OutputVariableType.Acceleration, storeInternal=True, writeToFile=False))
+    sensors = _add_sensors(mbs, vehicle, oC, bogie_bodies)
 
     mbs.Assemble()
     ltg = np.array(mbs.systemData.GetObjectLTGODE2(oT), dtype=int)
@@ -202,6 +153,78 @@ def build_model(vehicle: Vehicle, speed_kmh: float, inputs: TyreInputs, harmonic
         model.deflection = np.zeros((len(inputs.time), tyres.n))
     mbs.SetPreStepUserFunction(_make_pre_step(model))
     return model
+
+
+def _add_air_springs(mbs, vehicle: Vehicle, carbody, bogie_bodies) -> dict:
+    """Air springs, preloaded to carry the car body; returns their deflection sensors."""
+    a = vehicle.air_spring
+    c_pos, b_pos = carbody_cog(vehicle), bogie_cogs(vehicle)
+    spring_load = vehicle.car_body.mass * vehicle.gravity / (vehicle.bogie.count * a.per_bogie)
+    sensors = {}
+    for b, point in air_spring_points(vehicle):
+        obj = _spring(mbs, bogie_bodies[b], b_pos[b], carbody, c_pos, point,
+                      (a.longitudinal_stiffness, a.lateral_stiffness, a.vertical_stiffness),
+                      (a.longitudinal_damping, a.lateral_damping, a.vertical_damping),
+                      offset=(0.0, 0.0, spring_load / a.vertical_stiffness))
+        side = "left" if point[1] > 0 else "right"
+        sensors[f"air_spring_{BOGIES[b]}_{side}"] = mbs.AddSensor(SensorObject(
+            objectNumber=obj, outputVariableType=exu.OutputVariableType.Displacement,
+            storeInternal=True, writeToFile=False))
+    return sensors
+
+
+def _add_traction_links(mbs, vehicle: Vehicle, carbody, bogie_bodies) -> None:
+    """Traction rubbers: longitudinal spring-dampers between car body and bogies."""
+    t = vehicle.traction_link
+    c_pos, b_pos = carbody_cog(vehicle), bogie_cogs(vehicle)
+    for b, point in traction_link_points(vehicle):
+        _spring(mbs, bogie_bodies[b], b_pos[b], carbody, c_pos, point,
+                (t.longitudinal_stiffness, 0.0, 0.0), (t.longitudinal_damping, 0.0, 0.0))
+
+
+def _add_mean_position_restraint(mbs, vehicle: Vehicle, carbody) -> None:
+    """A very soft restraint of the car's mean longitudinal position (far below 0.1 Hz)."""
+    w_r = 2 * np.pi * vehicle.mean_position_restraint_hz
+    c_pos = carbody_cog(vehicle)
+    ground = mbs.AddObject(ObjectGround(referencePosition=[0.0, 0.0, 0.0]))
+    _spring(mbs, ground, np.zeros(3), carbody, c_pos, c_pos, (vehicle.total_mass * w_r**2, 0.0, 0.0),
+            (0.0, 0.0, 0.0))
+
+
+def _add_tyres(mbs, vehicle: Vehicle, tyres: RollingTyreSet, bogie_nodes):
+    """All tyres as one ObjectGenericODE2 on the bogie nodes and the driving tyres' spin
+    coordinates: spin inertia, the tyre set's linearization, the preload as force vector."""
+    nS = mbs.AddNode(NodeGenericODE2(referenceCoordinates=[0.0] * tyres.n_spin,
+                                     initialCoordinates=[0.0] * tyres.n_spin,
+                                     initialCoordinates_t=[0.0] * tyres.n_spin,
+                                     numberOfODE2Coordinates=tyres.n_spin))
+    K_lin, C_lin = tyres.linearization()
+    M = np.zeros((tyres.n_q, tyres.n_q))
+    K_restraint = np.zeros_like(M)
+    spin = slice(6 * tyres.n_bogies, tyres.n_q)
+    J = vehicle.driving_tyre.spin_inertia
+    w_r = 2 * np.pi * vehicle.mean_position_restraint_hz
+    M[spin, spin] = np.eye(tyres.n_spin) * J
+    K_restraint[spin, spin] = np.eye(tyres.n_spin) * J * w_r**2
+    zero = np.zeros(tyres.n_q)
+    f0 = tyres.forces(zero, zero, np.zeros(tyres.n), np.zeros(tyres.n))
+    oT = mbs.AddObject(ObjectGenericODE2(nodeNumbers=[*bogie_nodes, nS], massMatrix=M,
+                                         stiffnessMatrix=K_lin + K_restraint, dampingMatrix=C_lin,
+                                         forceVector=list(f0)))
+    return oT, nS, K_lin, C_lin
+
+
+def _add_sensors(mbs, vehicle: Vehicle, carbody, bogie_bodies) -> dict:
+    """Acceleration sensors at the positions of the vehicle's ``sensors`` section."""
+    c_pos, b_pos = carbody_cog(vehicle), bogie_cogs(vehicle)
+    sensors = {}
+    for name, position in vehicle.sensors.items():
+        body, b = sensor_body(name)
+        obj, ref = (carbody, c_pos) if body == "carbody" else (bogie_bodies[b], b_pos[b])
+        sensors[name] = mbs.AddSensor(SensorBody(
+            bodyNumber=obj, localPosition=list(np.asarray(position) - ref),
+            outputVariableType=exu.OutputVariableType.Acceleration, storeInternal=True, writeToFile=False))
+    return sensors
 
 
 def _vertical_row(point: np.ndarray, cog: np.ndarray) -> np.ndarray:
