@@ -222,18 +222,11 @@ def write_case_results(result: CaseResult, folder: Path) -> None:
             np.savetxt(folder / "forces" / r.name.replace("run_", "forces_"), data, delimiter=",",
                        header=",".join(columns), comments="", fmt="%.9g")
     if case.output.plots:
-        import matplotlib
-
-        matplotlib.use("Agg")
         from .reporting import plot_run_spectra
 
         (folder / "plots").mkdir()
         for r in result.runs:
-            fig = plot_run_spectra(r.response)
-            fig.savefig(folder / "plots" / r.name.replace(".csv", "_spectra.png"), dpi=110)
-            import matplotlib.pyplot as plt
-
-            plt.close(fig)
+            plot_run_spectra(r.response).savefig(folder / "plots" / r.name.replace(".csv", "_spectra.png"), dpi=110)
 
 
 def default_out(case: Case) -> Path:
