@@ -123,6 +123,10 @@ class RollingTyreSet:
         self._displacements = np.vstack([self.J_n, self.G_s])
         self._forces_T = np.vstack([self.J_n, self.J_s, self.J_x[d]]).T.copy()
         self._k_d, self._r_d = self.c_slip[d], self.r_roll[d]
+        # the layout lists the driving tyres first: a slice is cheaper than fancy indexing
+        self._d = slice(0, len(d)) if np.array_equal(d, np.arange(len(d))) else d
+        self._v_over_r = self.speed / self._r_d
+        self._has_slip = (self._k_d > 0).astype(float)
         self._safe_c_slip = np.where(self._k_d > 0, self._k_d, 1.0)
         self._third_c_alpha = self.c_alpha / 3.0
         self._du = self.u_max - self.u_min
@@ -177,24 +181,30 @@ class RollingTyreSet:
         if dR is not None:
             delta = delta + dR
             ddelta = ddelta + dRd
-        f_n = np.maximum(self.k * delta + self.c * ddelta, 0.0) * (delta > 0.0)
+        f_n = self.k * delta
+        f_n += self.c * ddelta
+        f_n[(f_n < 0.0) | (delta <= 0.0)] = 0.0
         tan_a = rates[n:2 * n] + disp[n:]
         # longitudinal slip; the hub's height above the surface is the rolling radius
-        d = self.driving
-        spin_rate = rates[2 * n + nd:]
-        v_sx = rates[2 * n:2 * n + nd] - (self.speed / self._r_d + spin_rate) * (d_n[d] - u[d])
-        kappa = -v_sx / self.speed
+        d = self._d
+        v_sx = rates[2 * n:2 * n + nd] - (self._v_over_r + rates[2 * n + nd:]) * (d_n[d] - u[d])
+        kappa = v_sx * (-1.0 / self.speed)
         slip = tan_a * tan_a
         slip[d] += kappa * kappa
-        uf = f_n * (self.u_max - self._du * np.minimum(1.0, np.sqrt(slip)))
+        np.sqrt(slip, out=slip)
+        np.minimum(slip, 1.0, out=slip)
+        uf = f_n * (self.u_max - self._du * slip)
         # Fiala lateral force, one expression for both regimes (x >= 1: full sliding)
-        x = np.minimum(self._third_c_alpha * np.abs(tan_a) / (uf + 1e-30), 1.0)
-        f_s = -uf * (1.0 - (1.0 - x) ** 3) * np.sign(tan_a)
-        # Fiala longitudinal force; y >= 1 beyond the critical slip
+        abs_t = np.abs(tan_a)
+        y = 1.0 - np.minimum(self._third_c_alpha * abs_t / (uf + 1e-30), 1.0)
+        f_s = -uf * (1.0 - y * y * y) * np.sign(tan_a)
+        # Fiala longitudinal force; r = 2 C |kappa| / (U F_z) >= 1 beyond the critical slip
         ufd = uf[d]
-        y = 2.0 * self._safe_c_slip * np.abs(kappa) / (ufd + 1e-30)
-        f_x = np.sign(kappa) * ufd * np.where(y < 1.0, 0.5 * y, 1.0 - 0.5 / np.maximum(y, 1.0))
-        f_x *= self._k_d > 0
+        r = 2.0 * self._safe_c_slip * np.abs(kappa) / (ufd + 1e-30)
+        g = 0.5 * r
+        beyond = r >= 1.0
+        g[beyond] = 1.0 - 0.5 / r[beyond]
+        f_x = np.sign(kappa) * ufd * g * self._has_slip
         return f_n, f_s, f_x, delta
 
     def generalized_forces(self, f_n, f_s, f_x):
