@@ -406,20 +406,26 @@ def fig09_methods(oor60: RunResult, method2: RunResult) -> Figure:
 
 
 def fig10_plot(rows: list[dict], liftoff: dict) -> Figure:
-    fig, axes = _fig(1, 1, (7, 4.5))
+    """Amplitude against eccentricity; the dashed extension to the marked point is the
+    linear growth up to where the driving tyres start to lift off (linear estimate)."""
+    fig, axes = _fig(1, 1, (7.5, 4.5))
     ax = axes[0, 0]
+    x_max = max(ECCENTRICITIES_MM)
     for v in SPEEDS_KMH:
         sel = [r for r in rows if r["speed_kmh"] == v]
-        e = [r["eccentricity_mm"] for r in sel]
-        a = [r["carbody_front_z_amplitude"] for r in sel]
-        line, = ax.plot(e, a, "o-", ms=3, label=f"{v:g} km/h")
+        e = np.array([r["eccentricity_mm"] for r in sel])
+        a = np.array([r["carbody_front_z_amplitude"] for r in sel])
         e_off = liftoff.get(v)
-        if e_off is not None and e_off <= max(ECCENTRICITIES_MM):
-            ax.axvline(e_off, color=line.get_color(), ls=":", lw=1)
+        label = f"{v:g} km/h" + (f", lift-off from {e_off:.1f} mm" if e_off is not None else "")
+        line, = ax.plot(e, a, "o-", ms=3, label=label)
+        if e_off is not None and e_off <= 2 * x_max:
+            slope = a[-1] / e[-1] if e[-1] > 0 else 0.0
+            ax.plot([e[-1], e_off], [a[-1], slope * e_off], "--", color=line.get_color(), lw=0.8)
+            ax.plot([e_off], [slope * e_off], "x", color=line.get_color(), ms=9, mew=2)
     ax.set_xlabel("eccentricity [mm]")
     ax.set_ylabel("car-body amplitude at v/C [m/s²]")
-    ax.set_title("dotted: driving tyres start to lift off (beyond 10 mm: off the plot)", fontsize=8)
-    ax.legend()
+    ax.set_title("x: the driving tyres start to lift off (linear estimate); computed points 0-10 mm", fontsize=8)
+    ax.legend(fontsize=8)
     ax.grid(True, alpha=0.3)
     fig.suptitle("Fig. 10: car-body vertical acceleration at the out-of-round frequency against eccentricity", fontsize=10)
     return fig
