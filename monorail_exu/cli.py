@@ -105,9 +105,11 @@ def build_parser() -> argparse.ArgumentParser:
     from .reproduce import add_reproduce_parser
     from .synth import add_synth_parser
 
+    from .diagnosis.cli import add_diagnose_parser
     from .study import add_study_parser
 
     add_study_parser(sub)
+    add_diagnose_parser(sub)
     add_reproduce_parser(sub)
     add_synth_parser(sub)
     return p

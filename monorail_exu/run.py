@@ -176,6 +176,9 @@ def _forces_at_output(model, solution, fs, t_start, duration):
     n_out = int(round(duration * fs))
     t_out = t_start + np.arange(n_out) / fs
     t_sim = solution.time
+    if solution.normal_force is not None:   # the sensors may store one row more or less
+        n = min(len(t_sim), len(solution.normal_force))
+        t_sim = t_sim[:n]
     forces = {"time": t_out - t_start}
     liftoff = {}
     record = (t_sim >= t_start - 1e-9) & (t_sim < t_start + duration - 1e-9)
@@ -188,7 +191,7 @@ def _forces_at_output(model, solution, fs, t_start, duration):
             if off > 0:
                 liftoff[name] = off
     for name, d in solution.spring_displacement.items():
-        forces[f"{name}_deflection"] = np.interp(t_out, t_sim, -(d[:, 2] - d[0, 2]))
+        forces[f"{name}_deflection"] = np.interp(t_out, solution.time, -(d[:, 2] - d[0, 2]))
     return forces, liftoff
 
 

@@ -233,11 +233,28 @@ def vehicle_data(ref: str, relative_to: Path | None = None, source: str = "vehic
     return read_yaml(path), path
 
 
+def _schema_path(key: str) -> bool:
+    """True if a dotted key names a field of the vehicle schema (present in a file or not)."""
+    model = Vehicle
+    for part in key.split("."):
+        fields = getattr(model, "model_fields", None)
+        if not fields or part not in fields:
+            return False
+        annotation = fields[part].annotation
+        model = next((a for a in (annotation, *getattr(annotation, "__args__", ()))
+                      if isinstance(a, type) and issubclass(a, Strict)), None)
+    return True
+
+
 def apply_overrides(data: dict, overrides: dict, source: str) -> dict:
-    """Copy of ``data`` with dotted keys replaced (``air_spring.vertical_stiffness``)."""
+    """Copy of ``data`` with dotted keys replaced (``air_spring.vertical_stiffness``).
+
+    A key the file leaves at its schema default (``car_body.bending.modal_mass``) may
+    be set too; anything else unknown is refused with a did-you-mean suggestion.
+    """
     out = copy.deepcopy(data)
     for key, value in (overrides or {}).items():
-        set_dotted(out, key, value, source, "overrides")
+        set_dotted(out, key, value, source, "overrides", create=_schema_path(key))
     return out
 
 

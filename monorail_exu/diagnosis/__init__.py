@@ -1,0 +1,19 @@
+"""Diagnosis of measured data against the model: which unmodelled effect explains the gap.
+
+``diagnose(read_measurement(folder))`` compares every run's Welch spectra with the
+baseline model's (linear frequency-domain path), locates the significant excess,
+characterises it (speed dependence, stationarity, transmission path), fits every effect
+of the catalogue on part of the runs and judges them on the others by the gap metric
+``psd_excess_db``; see ``docs/diagnosis-output.md`` for the output contract.
+"""
+from .diagnose import Diagnosis, HypothesisResult, diagnose
+from .hypotheses import EFFECTS
+
+__all__ = ["Diagnosis", "EFFECTS", "HypothesisResult", "diagnose", "write_diagnosis"]
+
+
+def write_diagnosis(diagnosis, out, force: bool = False, report: bool = True):
+    """Write ``diagnosis.json``, ``spectra/`` and the report into ``out`` (staged)."""
+    from .report import write_diagnosis as _write
+
+    return _write(diagnosis, out, force=force, report=report)

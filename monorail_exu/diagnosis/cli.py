@@ -1,0 +1,53 @@
+"""The ``diagnose`` command: ``monorail-exu diagnose DATASET [--case BASELINE.yaml] --out DIR [--force]``.
+
+Hook it into :func:`monorail_exu.cli.build_parser` with :func:`add_diagnose_parser`;
+:func:`diagnose_command` returns the exit status. Bad input raises
+:class:`~monorail_exu.errors.MeasurementError` or :class:`~monorail_exu.errors.CaseError`
+before anything is written (the main command line prints them as one line, exit 2).
+"""
+from __future__ import annotations
+
+import warnings
+from pathlib import Path
+
+
+def add_diagnose_parser(subparsers):
+    """Add the ``diagnose`` sub-command to an argparse sub-parser collection."""
+    p = subparsers.add_parser(
+        "diagnose", help="explain the gap between a measured data set and the model",
+        description="Compare every run of a measured data set (monorail-measurement/1) with the baseline "
+                    "model, fit every effect of the catalogue on part of the runs, judge it on the others, "
+                    "and write DIR/diagnosis.json, DIR/spectra/ and DIR/report.md.")
+    p.add_argument("dataset", help="measured data set: folder with manifest.yaml")
+    p.add_argument("--case", help="baseline case file (default: the manifest's vehicle over the modified "
+                                  "FRA class-6 track)")
+    p.add_argument("--out", required=True, help="output folder")
+    p.add_argument("--force", action="store_true", help="replace a non-empty output folder")
+    p.add_argument("--no-confirm", action="store_true",
+                   help="skip the time-domain check of the verdict (a few simulations)")
+    p.set_defaults(func=diagnose_command)
+    return p
+
+
+def diagnose_command(args) -> int:
+    """Run ``diagnose`` for parsed arguments; print a summary; return 0."""
+    from ..measurement import read_measurement
+    from ..results import check_target
+    from .diagnose import diagnose
+    from .report import write_diagnosis
+
+    out = Path(args.out)
+    check_target(out, args.force)                  # refuse before the work, not after
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")            # ignored columns and channels are logged
+        measurement = read_measurement(args.dataset)
+        result = diagnose(measurement, baseline=args.case, confirm=not getattr(args, "no_confirm", False))
+    write_diagnosis(result, out, force=args.force)
+    d = result.to_dict()
+    v, s = d["verdict"], d["shrinkage"]
+    params = ", ".join(f"{k} {x:.4g}" if isinstance(x, float) else f"{k} {x}" for k, x in v["parameters"].items())
+    print(f"verdict: {v['effect']}" + (f" ({params})" if params else ""))
+    print(f"hold-out gap {s['metric']}: {s['before']:.3f} dB -> {s['after']:.3f} dB (ratio {s['ratio']:.3f}), "
+          f"track scale {d['track_scale']:.3f}")
+    print(f"diagnosis written to {out}")
+    return 0

@@ -1,0 +1,433 @@
+"""The diagnosis of a measured data set against its baseline model.
+
+``diagnose(measurement)`` runs four steps (``docs/diagnosis-output.md``):
+
+0. Nuisances. Per-channel noise floor and the track scale of the baseline
+   (:mod:`.locate`).
+1. Locate. Welch PSD of every run and channel against the baseline's model PSD on the
+   same bins; significant excess peaks (:mod:`.gap`, :mod:`.locate`).
+2. Characterise. Speed dependence of the strongest peak, stationarity, transmission
+   paths (:mod:`.characterise`).
+3. Explain. Every effect of the catalogue added to the baseline and fitted on the FIT
+   records (:mod:`.hypotheses`).
+4. Judge. The gap metric on the HOLD-OUT records: the verdict is the effect that
+   shrinks it most, or ``none`` when nothing beats the noise: the hold-out gap of the
+   baseline is below :data:`NONE_GAP_DB`, or the best effect leaves more than
+   :data:`NONE_RATIO` of it.
+
+Optionally (``confirm=True``) the verdict's deterministic part (its lines or transient)
+is simulated in the time domain at every hold-out speed with a smooth track and its
+Welch PSD replaces the linear one; the resulting gap is reported beside the linear one
+(:func:`confirm_in_time_domain`).
+"""
+from __future__ import annotations
+
+import json
+import logging
+import math
+import time
+import warnings
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..case import Case, load_case
+from ..errors import CaseError, MeasurementError
+from ..measurement import Measurement, read_measurement
+from ..vehicle import load_vehicle
+from .bank import ModelBank
+from .characterise import Characterisation, characterise
+from .hypotheses import EFFECTS, FITTERS, Context, Fit, baseline_circumference
+from .locate import Peak, base_model, candidate_exclusions, find_peaks, fit_nuisance
+from .records import Record, build_records, check_lengths
+
+log = logging.getLogger(__name__)
+
+FORMAT = "monorail-diagnosis/1"
+METRIC = "psd_excess_db"
+DEFAULT_VEHICLE = "chongqing-l2"
+#: A hold-out gap of the baseline below this is noise and model form, dB.
+NONE_GAP_DB = 0.5
+#: The verdict must shrink the hold-out gap to at most this fraction of it.
+NONE_RATIO = 0.8
+#: At most this many peaks are reported.
+MAX_PEAKS = 100
+
+
+# --------------------------------------------------------------------------------------
+# the result
+# --------------------------------------------------------------------------------------
+@dataclass
+class HypothesisResult:
+    """One effect tried: its fit and its score on the hold-out records."""
+
+    fit: Fit
+    gap_after: float
+    score: float
+
+    @property
+    def effect(self) -> str:
+        return self.fit.effect
+
+    def as_dict(self) -> dict:
+        return {"effect": self.effect, "score": round(self.score, 4), "parameters": _plain(self.fit.parameters),
+                "gap_after": round(self.gap_after, 4)}
+
+
+@dataclass
+class Diagnosis:
+    """Result of :func:`diagnose`; :meth:`to_dict` is ``diagnosis.json``.
+
+    Attributes
+    ----------
+    dataset : str
+        The data set's folder.
+    baseline : str
+        Name of the baseline (vehicle name, or the case's name with ``--case``).
+    track_scale : float
+        Fitted amplitude factor on the baseline's track spectrum (the verdict's).
+    noise_floor : dict of str to float
+        White sensor-noise floor per channel, (m/s^2)^2/Hz.
+    peaks : list of Peak
+        Significant excess of the measurement over the baseline, strongest first.
+    character : Characterisation
+    hypotheses : list of HypothesisResult
+        Every effect tried, best first.
+    verdict : HypothesisResult
+    before, after : float
+        Hold-out gap of the baseline and of the verdict, dB.
+    fit_runs, holdout_runs : list of str
+    runs : list of Record
+        The whole runs (for spectra and plots).
+    bank : ModelBank
+    confirmation : dict or None
+        Time-domain check of the verdict (see :func:`confirm_in_time_domain`).
+    timing_s : dict
+        Wall time per step.
+    """
+
+    dataset: str
+    baseline: str
+    track_scale: float
+    noise_floor: dict
+    peaks: list
+    character: Characterisation
+    hypotheses: list
+    verdict: HypothesisResult
+    before: float
+    after: float
+    fit_runs: list
+    holdout_runs: list
+    runs: list = field(repr=False, default_factory=list)
+    pieces: list = field(repr=False, default_factory=list)
+    bank: ModelBank | None = field(repr=False, default=None)
+    measurement: Measurement | None = field(repr=False, default=None)
+    confirmation: dict | None = None
+    timing_s: dict = field(default_factory=dict)
+    warnings: list = field(default_factory=list)
+
+    @property
+    def ratio(self) -> float:
+        return self.after / self.before if self.before > 0 else 1.0
+
+    def fit_of(self, effect: str) -> Fit:
+        """The fitted hypothesis of one effect."""
+        return next(h.fit for h in self.hypotheses if h.effect == effect)
+
+    def model_spectra(self, record: Record, effect: str | None = None) -> np.ndarray:
+        """Model PSD of a record on the band bins (baseline for ``none``, default the
+        verdict), (n_channels, n_band)."""
+        fit = self.verdict.fit if effect is None else self.fit_of(effect)
+        return fit.model(self.bank, record)
+
+    def to_dict(self) -> dict:
+        """``diagnosis.json`` (format ``monorail-diagnosis/1``)."""
+        ch = self.character
+        wavelength = ch.wavelength_m
+        if wavelength is None and ch.speed_dependence == "unknown":
+            wavelength = _explained_wavelength(self.verdict.fit)
+        gap = {
+            "peaks": [p.as_dict() for p in self.peaks[:MAX_PEAKS]],
+            "speed_dependence": ch.speed_dependence,
+            "wavelength_m": None if wavelength is None else round(float(wavelength), 4),
+            "stationary": bool(ch.stationary),
+            "strongest_channel": ch.strongest_channel,
+        }
+        if ch.constant_hz is not None:
+            gap["frequency_hz"] = round(float(ch.constant_hz), 4)
+        if ch.paths:
+            gap["paths"] = ch.paths
+        if ch.transient is not None:
+            gap["transient"] = {k: (round(v, 3) if isinstance(v, float) else v) for k, v in ch.transient.items()}
+        verdict = self.verdict
+        out = {
+            "format": FORMAT,
+            "dataset": self.dataset,
+            "baseline": self.baseline,
+            "track_scale": round(float(verdict.fit.nuisance.track_scale), 4),
+            "noise_floor": {k: float(f"{v:.4g}") for k, v in self.noise_floor.items()},
+            "gap": gap,
+            "hypotheses": [h.as_dict() for h in self.hypotheses],
+            "verdict": {"effect": verdict.effect, "parameters": _plain(verdict.fit.parameters)},
+            "shrinkage": {
+                "metric": METRIC,
+                "fit_runs": list(self.fit_runs),
+                "holdout_runs": list(self.holdout_runs),
+                "before": round(float(self.before), 4),
+                "after": round(float(self.after), 4),
+                "ratio": round(float(self.ratio), 4),
+            },
+        }
+        if self.confirmation is not None:
+            out["confirmation"] = _plain(self.confirmation)
+        return out
+
+    def to_json(self, indent: int = 2) -> str:
+        """``diagnosis.json`` as text."""
+        return json.dumps(self.to_dict(), indent=indent)
+
+
+def _explained_wavelength(fit: Fit) -> float | None:
+    """Wavelength of a spatial verdict: C / n of a wheel order, the span of a beam."""
+    p = fit.parameters
+    if fit.effect == "wheel_oor":
+        return p.get("rolling_circumference_m")
+    if fit.effect == "wheel_polygon" and p.get("rolling_circumference_m"):
+        return p["rolling_circumference_m"] / p["order"]
+    if fit.effect == "beam_span":
+        return p.get("span_m")
+    return None
+
+
+def _plain(value):
+    if isinstance(value, dict):
+        return {str(k): _plain(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_plain(v) for v in value]
+    if isinstance(value, (np.floating,)):
+        return float(value)
+    if isinstance(value, (np.integer,)):
+        return int(value)
+    if isinstance(value, float) and not math.isfinite(value):
+        return None
+    return value
+
+
+# --------------------------------------------------------------------------------------
+# input checks
+# --------------------------------------------------------------------------------------
+def baseline_case(measurement: Measurement, baseline=None) -> Case:
+    """The baseline: the manifest's vehicle over the modified class-6 track, or a case.
+
+    Parameters
+    ----------
+    baseline : Case, str, Path or None
+        A case (or its file) to use instead: its vehicle, track spectrum and any
+        deterministic features (wheel out-of-round, beam span, local defects).
+
+    Raises
+    ------
+    CaseError
+        An unknown vehicle, an invalid case, a case the linear path cannot use (test-rig
+        shaker, measured track profile), or a speed outside the vehicle's range.
+    """
+    speeds = [float(v) for v in measurement.speeds_kmh]
+    if isinstance(baseline, Case):
+        case = baseline
+    elif baseline is not None:
+        case = load_case(baseline)
+    else:
+        name = measurement.vehicle or DEFAULT_VEHICLE
+        vehicle = load_vehicle(name, source=f"{measurement.folder / 'manifest.yaml'}: vehicle")
+        _check_speeds(measurement, vehicle.speed_range_kmh, name)
+        case = Case.from_dict({
+            "format": "monorail-case/1", "name": f"{name} baseline", "vehicle": name,
+            "description": "modified FRA class-6 track, wavelengths 0.5-10 m",
+            "track": {"class": 6, "wavelength_band_m": [0.5, 10.0], "scale": 1.0},
+            "run": {"speeds_kmh": speeds}}, source=f"{name} baseline")
+    _check_speeds(measurement, case.vehicle.speed_range_kmh, case.vehicle.name)
+    tr = case.track
+    if tr.shaker is not None:
+        raise CaseError(f"{case.source}: track.shaker: a test-rig shaker baseline cannot explain a track measurement")
+    if tr.profile_csv is not None:
+        raise CaseError(f"{case.source}: track.profile_csv: the diagnosis needs a track spectrum, "
+                        "not a measured profile")
+    return case
+
+
+def _check_speeds(measurement: Measurement, speed_range, vehicle_name: str) -> None:
+    lo, hi = speed_range
+    for r in measurement.runs:
+        if not lo <= r.speed_kmh <= hi:
+            raise MeasurementError(f"{measurement.folder / 'manifest.yaml'}: run {r.name}: speed "
+                                   f"{r.speed_kmh:g} km/h is outside the speed range {lo:g}-{hi:g} km/h "
+                                   f"of vehicle {vehicle_name}")
+
+
+def usable_channels(measurement: Measurement, case: Case) -> tuple[list[list[str]], list[str], list[str]]:
+    """Channels per run the model can produce, their union, and warnings for the others."""
+    sensors = case.vehicle.sensors
+    per_run, notes = [], []
+    for r in measurement.runs:
+        keep = []
+        for ch in r.channels:
+            sensor = ch.rpartition("_")[0]
+            if sensor in sensors:
+                keep.append(ch)
+            else:
+                notes.append(f"{r.name}: channel {ch}: vehicle {case.vehicle.name} has no sensor "
+                             f"'{sensor}'; ignored")
+        if not any(c.startswith("carbody_") and c.endswith("_z") for c in keep):
+            raise MeasurementError(f"{measurement.folder / r.name}: no car-body vertical channel the model of "
+                                   f"vehicle {case.vehicle.name} can produce (sensors: {', '.join(sensors)})")
+        per_run.append(keep)
+    union = sorted({c for k in per_run for c in k}, key=_channel_order)
+    return per_run, union, notes
+
+
+def _channel_order(name: str):
+    body, place, axis = name.split("_")
+    return ({"carbody": 0, "bogie": 1}[body], {"front": 0, "centre": 1, "rear": 2}[place], axis)
+
+
+# --------------------------------------------------------------------------------------
+# the diagnosis
+# --------------------------------------------------------------------------------------
+def diagnose(measurement, baseline=None, *, effects=EFFECTS, confirm: bool = True) -> Diagnosis:
+    """Diagnose a measured data set: which unmodelled effect explains its gap to the model.
+
+    Parameters
+    ----------
+    measurement : Measurement, str or Path
+        A data set (:func:`monorail_exu.measurement.read_measurement`) or its folder.
+    baseline : Case, str, Path or None
+        The baseline model: default the manifest's vehicle (``chongqing-l2`` when it
+        names none) over the modified FRA class-6 track (wavelengths 0.5-10 m) at the
+        data set's speeds; or a case (file).
+    effects : sequence of str
+        Effects of the catalogue to try (default all; ``none`` is always tried).
+    confirm : bool
+        Check the verdict's deterministic part in the time domain (a few simulations).
+
+    Returns
+    -------
+    Diagnosis
+
+    Raises
+    ------
+    MeasurementError
+        A data set that violates the format, speeds outside the vehicle's range, runs
+        too short for the Welch estimate (the message gives the minimum), no car-body
+        vertical channel the model can produce.
+    CaseError
+        An invalid baseline.
+    """
+    t_start = time.perf_counter()
+    timing = {}
+    if not isinstance(measurement, Measurement):
+        measurement = read_measurement(measurement)
+    case = baseline_case(measurement, baseline)
+    check_lengths(measurement)
+    per_run, channels, notes = usable_channels(measurement, case)
+    for note in notes:
+        log.warning(note)
+        warnings.warn(note, stacklevel=2)
+    runs, pieces = build_records(measurement, per_run, channels)
+    fit_records = [p for p in pieces if p.role == "fit"]
+    hold_records = [p for p in pieces if p.role == "holdout"]
+    bank = ModelBank(case, channels)
+    circ = baseline_circumference(bank, runs[0].speed_kmh)
+    c_mean = float(np.mean(list(circ.values())))
+    timing["setup"] = time.perf_counter() - t_start
+
+    # 0-1: nuisances, gap map, peaks (twice: the peaks are left out of the scale fit)
+    t0 = time.perf_counter()
+    every = runs + pieces
+    exclusions = {r.name: candidate_exclusions(r, c_mean) for r in every}
+    nuisance = fit_nuisance(bank, runs, exclusions)
+    peaks = _all_peaks(bank, runs, nuisance)
+    exclusions = _exclusions_with_peaks(every, runs, peaks, c_mean)
+    nuisance = fit_nuisance(bank, runs, exclusions, track_scale=nuisance.track_scale)
+    models = {r.name: base_model(bank, r, nuisance) for r in runs}
+    peaks = _all_peaks(bank, runs, nuisance)
+    timing["locate"] = time.perf_counter() - t0
+
+    # 2: characterise
+    t0 = time.perf_counter()
+    lam_max = case.track.wavelength_band_m[1]
+    character = characterise(runs, models, peaks, {r.name: r.speed / lam_max for r in runs})
+    timing["characterise"] = time.perf_counter() - t0
+
+    # 3: explain
+    ctx = Context(bank, fit_records, hold_records, runs, nuisance, exclusions, character.constant_hz, circ)
+    fits = []
+    for effect in ["none"] + [e for e in effects if e != "none"]:
+        if effect not in FITTERS:
+            raise ValueError(f"unknown effect '{effect}' (catalogue: {', '.join(EFFECTS)})")
+        t0 = time.perf_counter()
+        fit = FITTERS[effect](ctx)
+        timing[f"fit {effect}"] = time.perf_counter() - t0
+        fits.append(fit)
+        log.info("%s: %s (fit objective %.3f dB^2)", effect, fit.parameters, fit.fit_objective)
+
+    # 4: judge on the hold-out records
+    before = fits[0].gap(bank, hold_records)
+    results = []
+    for fit in fits:
+        after = before if fit.effect == "none" else fit.gap(bank, hold_records)
+        score = 0.0 if before <= 0 else float(np.clip(1.0 - after / before, 0.0, 1.0))
+        results.append(HypothesisResult(fit, after, score))
+    best = min((h for h in results if h.effect != "none"), key=lambda h: h.gap_after, default=results[0])
+    if before < NONE_GAP_DB or best.gap_after > NONE_RATIO * before:
+        verdict = results[0]
+    else:
+        verdict = best
+    ordered = sorted(results, key=lambda h: (-h.score, h.gap_after, EFFECTS.index(h.effect)))
+    if verdict.effect == "none":
+        ordered = [results[0]] + [h for h in ordered if h.effect != "none"]
+    after = verdict.gap_after
+    log.info("verdict %s: hold-out gap %.3f -> %.3f dB", verdict.effect, before, after)
+
+    diagnosis = Diagnosis(
+        dataset=str(measurement.folder), baseline=_baseline_name(case, baseline),
+        track_scale=verdict.fit.nuisance.track_scale,
+        noise_floor={c: float(v) for c, v in zip(channels, nuisance.noise)},
+        peaks=peaks, character=character, hypotheses=ordered, verdict=verdict, before=before, after=after,
+        fit_runs=[r.name for r in fit_records], holdout_runs=[r.name for r in hold_records],
+        runs=runs, pieces=pieces, bank=bank, measurement=measurement, timing_s=timing, warnings=notes)
+    if confirm and verdict.effect != "none":
+        t0 = time.perf_counter()
+        try:
+            from .confirm import confirm_in_time_domain
+
+            diagnosis.confirmation = confirm_in_time_domain(diagnosis)
+        except Exception as exc:   # the check is informative: never lose the diagnosis to it
+            log.warning("time-domain confirmation failed: %s", exc)
+            diagnosis.confirmation = {"method": "failed", "error": str(exc)}
+        timing["confirm"] = time.perf_counter() - t0
+    timing["total"] = time.perf_counter() - t_start
+    return diagnosis
+
+
+def _baseline_name(case: Case, baseline) -> str:
+    if baseline is None:
+        return case.vehicle.name
+    return case.name
+
+
+def _all_peaks(bank: ModelBank, runs: list[Record], nuisance) -> list[Peak]:
+    peaks = []
+    for r in runs:
+        peaks += find_peaks(r, base_model(bank, r, nuisance))
+    peaks.sort(key=lambda p: -p.excess_db)
+    return peaks
+
+
+def _exclusions_with_peaks(records: list[Record], runs: list[Record], peaks: list[Peak], c_mean: float) -> dict:
+    by_run = {}
+    for p in peaks:
+        by_run.setdefault(p.run, set()).add(round(p.frequency_hz, 3))
+    out = {}
+    for r in records:
+        out[r.name] = candidate_exclusions(r, c_mean, sorted(by_run.get(r.run, ())))
+    return out

@@ -1,0 +1,447 @@
+"""Writing a diagnosis: ``diagnosis.json``, ``spectra/`` and a Markdown report with figures.
+
+Everything is written into a staging folder that replaces the target only when complete
+(:func:`monorail_exu.results.staged_folder`), so a failed or interrupted diagnosis
+leaves nothing half-written.
+
+Figures (PNG, matplotlib without pyplot state):
+
+* ``gap_map.png``: ``d = 10 log10(S_meas / S_baseline)`` per channel over frequency,
+  one panel per run;
+* ``peaks_vs_speed.png``: significant excess peaks against speed with the candidate
+  lines ``n v / C`` (wheel orders), ``k v / L`` (the fitted span) and constant lines (the
+  baseline's modes, a fitted bending mode);
+* ``stft.png``: STFT of the strongest channel in the run of the strongest peak;
+* ``spectra_<run>.png``: measured, baseline and fitted PSD of the strongest channels;
+* ``sperling.png``: Sperling index (GB 5599, vertical and lateral car-body channels)
+  measured, and expected from the baseline and the fitted model.
+"""
+from __future__ import annotations
+
+import logging
+from pathlib import Path
+
+import numpy as np
+from matplotlib.figure import Figure
+
+from ..analysis.sperling import sperling_index
+from ..results import staged_folder
+from .characterise import band_energy
+from .gap import log_ratio_db
+from .records import Record
+
+log = logging.getLogger(__name__)
+
+#: Sperling segment (GB/T 5599-2019), s, and band, Hz.
+SPERLING_SEGMENT_S = 5.0
+SPERLING_BAND_HZ = (0.5, 40.0)
+
+
+# --------------------------------------------------------------------------------------
+# files
+# --------------------------------------------------------------------------------------
+def write_diagnosis(diagnosis, out, force: bool = False, report: bool = True) -> Path:
+    """Write a diagnosis into ``out``: ``diagnosis.json``, ``spectra/``, ``report.md``.
+
+    Parameters
+    ----------
+    diagnosis : Diagnosis
+    out : path
+        Target folder (created; a non-empty one is refused unless ``force``).
+    report : bool
+        Also write the Markdown report and its figures.
+
+    Returns
+    -------
+    Path
+        The folder.
+    """
+    out = Path(out)
+    with staged_folder(out, force) as tmp:
+        (tmp / "diagnosis.json").write_text(diagnosis.to_json() + "\n", encoding="utf-8")
+        write_spectra(diagnosis, tmp / "spectra")
+        if report:
+            write_report(diagnosis, tmp)
+    return out
+
+
+def write_spectra(diagnosis, folder: Path) -> list[Path]:
+    """One CSV per run and channel: ``frequency_hz,baseline_psd,fitted_psd`` on the
+    Welch bins of 0.5-20 Hz ((m/s^2)^2/Hz; the models include track scale and noise)."""
+    folder.mkdir(parents=True, exist_ok=True)
+    paths = []
+    for r in diagnosis.runs:
+        base = diagnosis.model_spectra(r, "none")
+        fitted = diagnosis.model_spectra(r)
+        f = r.grid.band_hz
+        stem = Path(r.run).stem
+        for j, ch in enumerate(r.channels):
+            p = folder / f"{stem}__{ch}.csv"
+            data = np.column_stack([f, base[j], fitted[j]])
+            np.savetxt(p, data, delimiter=",", header="frequency_hz,baseline_psd,fitted_psd", comments="",
+                       fmt=("%.6f", "%.8e", "%.8e"))
+            paths.append(p)
+    return paths
+
+
+# --------------------------------------------------------------------------------------
+# Sperling index, measured and expected
+# --------------------------------------------------------------------------------------
+def _model_psd_to_40(diagnosis, record: Record, effect: str | None) -> tuple[np.ndarray, np.ndarray]:
+    """Model PSD from 0.5 Hz up to min(40 Hz, fs/2): the band bins, then the noise-band
+    bins (track response unsmeared plus noise floor)."""
+    fit = diagnosis.verdict.fit if effect is None else diagnosis.fit_of(effect)
+    f = record.grid.band_hz
+    S = fit.model(diagnosis.bank, record)
+    mask = record.grid.noise_band
+    if mask.any():
+        f2 = record.grid.frequency_hz[mask]
+        T = diagnosis.bank.track_noise_band(fit.changes, record)[record.channel_index]
+        S2 = fit.nuisance.track_scale ** 2 * T + fit.nuisance.noise[record.channel_index][:, None]
+        f = np.concatenate([f, f2])
+        S = np.concatenate([S, S2], axis=1)
+    return f, S
+
+
+def expected_sperling(frequency_hz: np.ndarray, psd: np.ndarray, fs: float, direction: str) -> float:
+    """Expected GB 5599 spectral Sperling index of a channel from a model PSD.
+
+    The power of every 5 s line ``f_k = k / 5 Hz`` (0.5 Hz to min(40, fs/2)) is the PSD
+    integrated over its bin, its amplitude taken as Rayleigh distributed
+    (:func:`monorail_exu.frequency.sperling_expectation`); a deterministic line is thereby
+    counted as random, which raises W by at most ``Gamma(5/2)^0.1 - 1 = 2.9 %``.
+    """
+    from ..frequency import sperling_expectation
+
+    T = SPERLING_SEGMENT_S
+    f_hi = min(SPERLING_BAND_HZ[1], fs / 2)
+    k = np.arange(int(np.ceil(SPERLING_BAND_HZ[0] * T)), int(np.floor(f_hi * T)) + 1)
+    fk = k / T
+    fine = np.arange(SPERLING_BAND_HZ[0] - 0.5 / T, f_hi + 0.5 / T, 0.01)
+    S = np.interp(fine, frequency_hz, psd, left=psd[0], right=psd[-1])
+    cum = np.concatenate([[0.0], np.cumsum(0.5 * (S[1:] + S[:-1]) * np.diff(fine))])
+    lo = np.interp(fk - 0.5 / T, fine, cum)
+    hi = np.interp(fk + 0.5 / T, fine, cum)
+    ms = 2.0 * np.maximum(hi - lo, 0.0)
+    return float(sperling_expectation(fk, ms, 0.0, direction))
+
+
+def sperling_table(diagnosis) -> list[dict]:
+    """Per run and car-body z / y channel: measured W, and W expected from the baseline
+    and from the fitted model."""
+    rows = []
+    for r in diagnosis.runs:
+        for j, ch in enumerate(r.channels):
+            if not ch.startswith("carbody_") or ch[-1] not in "yz":
+                continue
+            direction = "vertical" if ch.endswith("_z") else "lateral"
+            w_meas = sperling_index(r.data[ch], r.fs, direction=direction, segment_s=SPERLING_SEGMENT_S,
+                                    fmax=min(SPERLING_BAND_HZ[1], r.fs / 2))
+            fb, Sb = _model_psd_to_40(diagnosis, r, "none")
+            ff, Sf = _model_psd_to_40(diagnosis, r, None)
+            rows.append({"run": r.name, "channel": ch, "measured": float(w_meas),
+                         "baseline": expected_sperling(fb, Sb[j], r.fs, direction),
+                         "fitted": expected_sperling(ff, Sf[j], r.fs, direction)})
+    return rows
+
+
+# --------------------------------------------------------------------------------------
+# figures
+# --------------------------------------------------------------------------------------
+def _save(fig: Figure, path: Path) -> str:
+    fig.savefig(path, dpi=100)
+    return path.name
+
+
+def figure_gap_map(diagnosis) -> Figure:
+    """d = 10 log10(S_meas / S_baseline) per channel and frequency, one panel per run."""
+    runs = sorted(diagnosis.runs, key=lambda r: r.speed_kmh)
+    fig = Figure(figsize=(9, 1.2 + 2.2 * len(runs)), constrained_layout=True)
+    axes = fig.subplots(len(runs), 1, squeeze=False)[:, 0]
+    mesh = None
+    for ax, r in zip(axes, runs):
+        d = log_ratio_db(r.band_psd, diagnosis.model_spectra(r, "none"))
+        f = r.grid.band_hz
+        mesh = ax.pcolormesh(f, np.arange(len(r.channels)), d, cmap="RdBu_r", vmin=-20, vmax=20, shading="nearest")
+        ax.set_yticks(np.arange(len(r.channels)))
+        ax.set_yticklabels(r.channels, fontsize=7)
+        ax.set_title(f"{r.name}, {r.speed_kmh:g} km/h: measured over baseline", fontsize=9)
+    axes[-1].set_xlabel("frequency [Hz]")
+    if mesh is not None:
+        fig.colorbar(mesh, ax=list(axes), label="excess d [dB]")
+    return fig
+
+
+def _mode_lines(diagnosis) -> list[tuple[str, float]]:
+    """Constant candidate lines: the baseline's vertical modes and a fitted bending mode."""
+    out = []
+    try:
+        from ..linear import linearize, modes
+        from ..modes import static_model
+
+        speeds = [r.speed_kmh for r in diagnosis.runs]
+        mid = float(np.median(speeds))
+        for m in modes(linearize(static_model(diagnosis.bank.base_case, mid))):
+            if any(k in m.label for k in ("bounce", "pitch")) and 0.5 <= m.frequency_hz <= 20:
+                out.append((m.label, m.frequency_hz))
+    except Exception as exc:          # the figure is informative only
+        log.debug("modes for the figure: %s", exc)
+    for h in diagnosis.hypotheses:
+        if h.effect == "carbody_flexible_mode" and h.fit.parameters.get("frequency_hz"):
+            out.append(("fitted bending", float(h.fit.parameters["frequency_hz"])))
+    return out
+
+
+def figure_peaks_vs_speed(diagnosis) -> Figure:
+    """Excess peaks against speed with the candidate lines."""
+    fig = Figure(figsize=(8, 5.5), constrained_layout=True)
+    ax = fig.add_subplot()
+    speeds = [r.speed_kmh for r in diagnosis.runs]
+    v = np.linspace(max(1.0, min(speeds) * 0.9), max(speeds) * 1.1, 50)
+    fit = diagnosis.verdict.fit
+    c_nom = float(np.mean(list(diagnosis.bank.system(None, speeds[0]).rolling_circumference)))
+    c = float(fit.parameters.get("rolling_circumference_m", c_nom))
+    x_text = v[0] + 0.02 * (v[-1] - v[0])
+    for n in range(1, 7):
+        ax.plot(v, n * v / 3.6 / c, color="0.6", lw=0.8, ls="--", label="n v / C" if n == 1 else None)
+        f_end = n * v[-1] / 3.6 / c
+        if f_end < 20:
+            ax.text(v[-1], f_end, f"{n}v/C ", fontsize=7, color="0.4", ha="right", va="bottom")
+    if fit.effect == "beam_span":
+        L = float(fit.parameters["span_m"])
+        for k in range(1, 9):
+            ax.plot(v, k * v / 3.6 / L, color="tab:green", lw=0.8, ls=":",
+                    label=f"k v / L, L = {L:.1f} m" if k == 1 else None)
+    shown: list[float] = []
+    for label, f in sorted(_mode_lines(diagnosis), key=lambda x: x[1]):
+        if fit.effect != "carbody_flexible_mode" and label == "fitted bending":
+            continue
+        ax.axhline(f, color="tab:purple", lw=0.6, alpha=0.6)
+        if all(abs(f - g) > 0.35 for g in shown):
+            ax.text(x_text, f, f"{label} {f:.2f} Hz", fontsize=6, color="tab:purple", va="bottom")
+            shown.append(f)
+    if diagnosis.peaks:
+        p = diagnosis.peaks[:200]
+        sc = ax.scatter([x.speed_kmh for x in p], [x.frequency_hz for x in p], c=[x.excess_db for x in p],
+                        s=[10 + 2 * x.excess_db for x in p], cmap="viridis", edgecolor="k", lw=0.3, zorder=3)
+        fig.colorbar(sc, ax=ax, label="excess [dB]")
+    ax.set_xlim(v[0], v[-1])
+    ax.set_ylim(0, 20.5)
+    ax.set_xlabel("speed [km/h]")
+    ax.set_ylabel("frequency [Hz]")
+    ax.set_title("significant excess peaks and candidate lines (purple: baseline modes)")
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize=7, loc="upper left")
+    return fig
+
+
+def figure_stft(diagnosis) -> Figure | None:
+    """STFT of the strongest channel in the run of the strongest peak."""
+    ch, run = diagnosis.character.strongest_channel, diagnosis.character.strongest_run
+    record = next((r for r in diagnosis.runs if r.name == run), None)
+    if record is None or ch not in record.channels:
+        return None
+    t, f, a, e = band_energy(record, ch)
+    keep = f <= 20.0
+    fig = Figure(figsize=(8, 5), constrained_layout=True)
+    ax1, ax2 = fig.subplots(2, 1, sharex=True, height_ratios=[3, 1])
+    mesh = ax1.pcolormesh(t, f[keep], 20 * np.log10(np.maximum(a[keep], 1e-9)), shading="nearest", cmap="magma")
+    fig.colorbar(mesh, ax=ax1, label="amplitude [dB re 1 m/s²]")
+    ax1.set_ylabel("frequency [Hz]")
+    ax1.set_title(f"STFT of {ch}, {record.name} (Hann 2 s, 75 %)")
+    ax2.plot(t, e / np.median(e), color="k", lw=1)
+    ax2.set_ylabel("energy / median")
+    ax2.set_xlabel("time [s]")
+    ax2.grid(True, alpha=0.3)
+    return fig
+
+
+def _spectra_channels(diagnosis, record: Record) -> list[str]:
+    chosen = []
+    for c in (diagnosis.character.strongest_channel, "bogie_front_z", "bogie_rear_z", "carbody_front_z",
+              "carbody_rear_z", "carbody_centre_z"):
+        if c in record.channels and c not in chosen:
+            chosen.append(c)
+    return chosen[:4] or record.channels[:1]
+
+
+def figure_spectra(diagnosis, record: Record) -> Figure:
+    """Measured, baseline and fitted PSD of a run's strongest channels."""
+    chans = _spectra_channels(diagnosis, record)
+    fig = Figure(figsize=(9, 2.4 * len(chans) + 0.6), constrained_layout=True)
+    axes = fig.subplots(len(chans), 1, squeeze=False, sharex=True)[:, 0]
+    base = diagnosis.model_spectra(record, "none")
+    fitted = diagnosis.model_spectra(record)
+    f = record.grid.band_hz
+    for ax, ch in zip(axes, chans):
+        j = record.channels.index(ch)
+        ax.semilogy(f, record.band_psd[j], color="k", lw=1.2, label="measured")
+        ax.semilogy(f, base[j], color="tab:blue", lw=1, ls="--", label="baseline")
+        ax.semilogy(f, fitted[j], color="tab:red", lw=1, label=f"fitted ({diagnosis.verdict.effect})")
+        ax.set_ylabel("PSD [(m/s²)²/Hz]")
+        ax.set_title(f"{ch}, {record.name}", fontsize=9)
+        ax.grid(True, which="both", alpha=0.3)
+    axes[0].legend(fontsize=8)
+    axes[-1].set_xlabel("frequency [Hz]")
+    return fig
+
+
+def figure_sperling(rows: list[dict]) -> Figure | None:
+    """Sperling index per run and channel: measured, baseline and fitted model."""
+    if not rows:
+        return None
+    fig = Figure(figsize=(max(6, 0.6 * len(rows) + 2), 4.5), constrained_layout=True)
+    ax = fig.add_subplot()
+    x = np.arange(len(rows))
+    for k, (key, color) in enumerate((("measured", "k"), ("baseline", "tab:blue"), ("fitted", "tab:red"))):
+        ax.bar(x + (k - 1) * 0.27, [r[key] for r in rows], width=0.27, color=color, label=key)
+    ax.set_xticks(x)
+    ax.set_xticklabels([f"{r['run'].replace('.csv', '')}\n{r['channel'].replace('carbody_', '')}" for r in rows],
+                       fontsize=7, rotation=45, ha="right")
+    ax.set_ylabel("Sperling index W")
+    lo = min(min(r[k] for k in ("measured", "baseline", "fitted")) for r in rows)
+    ax.set_ylim(max(0.0, lo - 0.3), None)
+    ax.legend(fontsize=8)
+    ax.grid(True, axis="y", alpha=0.3)
+    ax.set_title("Sperling index (GB 5599, 5 s): measured, baseline model, fitted model")
+    return fig
+
+
+# --------------------------------------------------------------------------------------
+# the report
+# --------------------------------------------------------------------------------------
+def _fmt_params(p: dict) -> str:
+    return ", ".join(f"{k} = {v:.4g}" if isinstance(v, float) else f"{k} = {v}" for k, v in p.items()) or "-"
+
+
+def write_report(diagnosis, folder: Path) -> Path:
+    """``report.md`` and its PNG figures in ``folder``."""
+    figs = {}
+    fig = figure_gap_map(diagnosis)
+    figs["gap"] = _save(fig, folder / "gap_map.png")
+    figs["peaks"] = _save(figure_peaks_vs_speed(diagnosis), folder / "peaks_vs_speed.png")
+    fig = figure_stft(diagnosis)
+    if fig is not None:
+        figs["stft"] = _save(fig, folder / "stft.png")
+    spectra = []
+    for r in sorted(diagnosis.runs, key=lambda r: r.speed_kmh):
+        spectra.append(_save(figure_spectra(diagnosis, r), folder / f"spectra_{Path(r.run).stem}.png"))
+    rows = sperling_table(diagnosis)
+    fig = figure_sperling(rows)
+    if fig is not None:
+        figs["sperling"] = _save(fig, folder / "sperling.png")
+
+    d = diagnosis.to_dict()
+    ch = diagnosis.character
+    v = d["verdict"]
+    s = d["shrinkage"]
+    lines = [
+        f"# Diagnosis of `{d['dataset']}`",
+        "",
+        f"Baseline: **{d['baseline']}** over the modified FRA class-6 track (or the given case); "
+        f"fitted track scale {d['track_scale']:.3f}.",
+        "",
+        "## Verdict",
+        "",
+        f"**{v['effect']}**: {_fmt_params(v['parameters'])}",
+        "",
+        f"Hold-out gap `{s['metric']}`: {s['before']:.3f} dB with the baseline, {s['after']:.3f} dB with the "
+        f"verdict (ratio {s['ratio']:.3f}). Fitted on {', '.join(s['fit_runs'])}; judged on "
+        f"{', '.join(s['holdout_runs'])}.",
+        "",
+        "Rule for `none`: the verdict is `none` when the baseline's hold-out gap is below "
+        f"{_none_gap():g} dB or the best effect leaves more than {_none_ratio():g} of it.",
+        "",
+        "## Runs",
+        "",
+        "| run | speed [km/h] | length [s] | fs [Hz] | Welch segments | role | channels |",
+        "|---|---|---|---|---|---|---|",
+    ]
+    roles = {p.name: p.role for p in diagnosis.pieces}
+    for r in diagnosis.runs:
+        role = roles.get(r.name, "split in time (first half fit, second half hold-out)")
+        lines.append(f"| {r.name} | {r.speed_kmh:g} | {r.duration_s:.1f} | {r.fs:g} | {r.n_segments} | {role} | "
+                     f"{len(r.channels)} |")
+    if diagnosis.warnings:
+        lines += ["", "Ignored channels:", ""] + [f"- {w}" for w in diagnosis.warnings]
+    lines += ["", "## Nuisances", "",
+              f"Track scale {d['track_scale']:.3f} (median log ratio on track-dominated bins of 1-15 Hz, "
+              "away from the wheel orders and the excess peaks). Noise floor per channel "
+              "((m/s²)²/Hz, from 20 Hz to 0.8 Nyquist where the model is 20 dB below the data):", "",
+              "| channel | noise floor |", "|---|---|"]
+    for c, n in d["noise_floor"].items():
+        lines.append(f"| {c} | {n:.3g} |")
+    lines += ["", "## Gap", "",
+              f"Speed dependence: **{ch.speed_dependence}**"
+              + (f", wavelength {d['gap']['wavelength_m']:.3f} m" if d["gap"]["wavelength_m"] else "")
+              + (f", frequency {ch.constant_hz:.3f} Hz" if ch.constant_hz else "")
+              + f"; stationary: **{ch.stationary}**; strongest channel: {ch.strongest_channel}.", ""]
+    if ch.transient:
+        t = ch.transient
+        lines += [f"Most prominent transient: {t['channel']} in {t['run']} at {t['time_s']:.1f} s, "
+                  f"{t['ratio']:.1f} times the run's median STFT band energy "
+                  f"(stationary records stay below {t['threshold']:.1f}).", ""]
+    if ch.paths:
+        lines += ["Transmission at the strongest peak: " + ", ".join(f"{k} {v}" for k, v in ch.paths.items()), ""]
+    lines += [f"![gap map]({figs['gap']})", "", f"![peaks against speed]({figs['peaks']})", "",
+              "| run | speed | channel | frequency [Hz] | excess [dB] |", "|---|---|---|---|---|"]
+    for p in d["gap"]["peaks"][:15]:
+        lines.append(f"| {p['run']} | {p['speed_kmh']:g} | {p['channel']} | {p['frequency_hz']:.3f} | "
+                     f"{p['excess_db']:.1f} |")
+    if not d["gap"]["peaks"]:
+        lines.append("| - | - | - | - | no significant peak |")
+    if "stft" in figs:
+        lines += ["", f"![STFT]({figs['stft']})"]
+    lines += ["", "## Hypotheses", "",
+              "Every effect fitted on the fit records, scored on the hold-out records "
+              "(score = 1 - gap_after / before, clipped to [0, 1]).", "",
+              "| effect | score | gap_after [dB] | parameters |", "|---|---|---|---|"]
+    for h in d["hypotheses"]:
+        lines.append(f"| {h['effect']} | {h['score']:.3f} | {h['gap_after']:.3f} | {_fmt_params(h['parameters'])} |")
+    lines += ["", "## Time-domain confirmation", ""]
+    conf = diagnosis.confirmation
+    if conf is None:
+        lines.append("Not run (verdict `none`, or disabled).")
+    elif conf.get("method") == "failed":
+        lines.append(f"Attempted and failed: {conf.get('error')}.")
+    else:
+        lines.append(conf["method"] + f" ({conf['simulations']} simulation(s)).")
+        if "gap_after_time_domain" in conf:
+            lines.append(f"Hold-out gap with the linear deterministic part {conf['gap_after_linear']:.3f} dB, "
+                         f"with the simulated one {conf['gap_after_time_domain']:.3f} dB.")
+        if "consistency_db" in conf:
+            lines.append(f"Gap between the simulated realisation and the linear model: "
+                         f"{conf['consistency_db']:.3f} dB (one realisation: about the metric's floor "
+                         "is expected).")
+    lines += ["", "## Spectra", ""] + [f"![spectra]({name})" for name in spectra]
+    if rows:
+        lines += ["", "## Sperling index", "",
+                  "Measured (GB 5599 spectral method, 5 s segments) and expected from the baseline and the "
+                  "fitted model PSD (lines counted as random: at most +2.9 %).", "",
+                  f"![Sperling]({figs['sperling']})", "",
+                  "| run | channel | measured | baseline | fitted |", "|---|---|---|---|---|"]
+        for r in rows:
+            lines.append(f"| {r['run']} | {r['channel']} | {r['measured']:.3f} | {r['baseline']:.3f} | "
+                         f"{r['fitted']:.3f} |")
+    lines += ["", "## Method", "",
+              "Welch PSD (Hann, 4 s, 50 %, one-sided) of every record against the linear model's expected "
+              "Welch PSD (track spectrum through the transfer functions, smeared by the Hann kernel; lines "
+              "smeared by the same kernel; noise floor). Gap metric: per record and channel "
+              "`sqrt(max(0, mean(d^2) - (10/ln10)^2/K))` on 0.5-20 Hz, RMS over channels and records. With "
+              "50 % overlap the Welch estimate has about 1.8 K degrees of freedom, so a correct model scores "
+              "about `sqrt(2.1 / K)` dB, not 0.", ""]
+    path = folder / "report.md"
+    path.write_text("\n".join(lines) + "\n", encoding="utf-8")
+    return path
+
+
+def _none_gap() -> float:
+    from .diagnose import NONE_GAP_DB
+
+    return NONE_GAP_DB
+
+
+def _none_ratio() -> float:
+    from .diagnose import NONE_RATIO
+
+    return NONE_RATIO
