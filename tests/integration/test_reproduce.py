@@ -52,3 +52,14 @@ def test_table2_has_grades_and_fig14_every_variant(paper):
     assert all(float(r["rolling_circumference_m"]) < 2.9745 for r in heavy)
     readme = (paper / "README.md").read_text()
     assert "synthetic field test" in readme and "Fig. 14" in readme
+
+
+def test_synthetic_field_test_is_diagnosed_as_six_mm_out_of_round(paper):
+    """The reproduction's stand-in for the study's measurements, diagnosed from the data alone."""
+    from monorail_exu.diagnosis import diagnose
+
+    d = diagnose(read_measurement(paper / "field_test")).to_dict()
+    assert d["verdict"]["effect"] == "wheel_oor"
+    assert d["verdict"]["parameters"]["eccentricity_mm"] == pytest.approx(6.0, rel=0.35)
+    assert d["verdict"]["parameters"]["bogie"] == "both"
+    assert d["shrinkage"]["ratio"] <= 0.5
