@@ -629,9 +629,22 @@ def reproduce(out: str | Path = "results/paper", quick: bool = False, workers: i
         write_measurement(tmp / "field_test", [rep.field_test[v] for v in SPEEDS_KMH], vehicle="chongqing-l2",
                           description="synthetic field test: the 6 mm out-of-round model over track seed "
                                       f"{FIELD_TEST_SEED} with white sensor noise (stand-in for the study's data)")
+        _diagnose_field_test(rep, tmp)
         write_json(tmp / "facts.json", rep.facts)
         (tmp / "README.md").write_text(paper_readme(rep), encoding="utf-8")
     return rep
+
+
+def _diagnose_field_test(rep: Reproduction, folder: Path) -> None:
+    """Diagnose the written synthetic field test from its data alone, into ``diagnosis/``."""
+    from .diagnosis import diagnose, write_diagnosis
+    from .measurement import read_measurement
+
+    d = diagnose(read_measurement(folder / "field_test"))
+    write_diagnosis(d, folder / "diagnosis")
+    out = d.to_dict()
+    rep.facts["diagnosis"] = {"effect": out["verdict"]["effect"], "parameters": out["verdict"]["parameters"],
+                              "ratio": out["shrinkage"]["ratio"]}
 
 
 def _collect_facts(rep: Reproduction, case: Case) -> None:
@@ -756,6 +769,11 @@ def paper_readme(rep: Reproduction) -> str:
         f"{f['carbody_bounce_hz']:.2f} Hz, bogie bounce {f['bogie_bounce_hz']:.2f} Hz |",
         "| Fig. 14 `fig14.png`, `fig14_scaling.csv` | stiffer air springs and a heavier car body reduce the vibration; "
         "bogie mass does not matter | see below |",
+        "| the whole argument | the abnormal vibration is wheel out-of-round (a research project by hand) | "
+        "`monorail-exu diagnose field_test` from the data alone (`diagnosis/report.md`): "
+        f"**{f['diagnosis']['effect']}** "
+        + ", ".join(f"{k} {v:.3g}" if isinstance(v, float) else f"{k} {v}" for k, v in f["diagnosis"]["parameters"].items())
+        + f"; hold-out gap ratio {f['diagnosis']['ratio']:.2f} |",
         "",
         "## Magnitudes",
         "",
