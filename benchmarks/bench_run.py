@@ -23,7 +23,7 @@ from monorail_exu.excitation import tabulate_inputs
 from monorail_exu.layout import tyre_layout
 from monorail_exu.model import build_model
 from monorail_exu.run import simulate_run
-from monorail_exu.solve import SolverSettings, solve
+from monorail_exu.solve import SolverSettings
 
 CASE = Path(__file__).resolve().parents[1] / "cases" / "chongqing_oor.yaml"
 

@@ -12,7 +12,7 @@ from pathlib import Path
 from typing import Annotated, Any, Literal, Union
 
 import yaml
-from pydantic import Field, PrivateAttr, field_validator
+from pydantic import Field, field_validator
 
 from .errors import CaseError
 from .schema import Strict, read_yaml, set_dotted, validate_model

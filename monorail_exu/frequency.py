@@ -53,6 +53,9 @@ from .wheels import resolve_harmonics, tyre_group
 
 __all__ = [
     "LinearResponse",
+    "TrackProfile",
+    "temporal_track_psd",
+    "track_profiles",
     "SPERLING_BAND_HZ",
     "SPERLING_SEGMENT_S",
     "linear_response",
@@ -116,7 +119,7 @@ class LinearResponse:
 
 
 @dataclass
-class _Profile:
+class TrackProfile:
     """One independent track irregularity and how it enters every tyre."""
 
     name: str
@@ -268,7 +271,7 @@ class _LinearSystem:
 # --------------------------------------------------------------------------------------
 # the excitation of a case
 # --------------------------------------------------------------------------------------
-def _track_profiles(case: Case, surfaces: list[str]) -> list[_Profile]:
+def track_profiles(case: Case, surfaces: list[str]) -> list[TrackProfile]:
     """Independent irregularity profiles of the case's track and their tyre gains.
 
     Mirrors :func:`monorail_exu.track.build_track_surfaces`: one vertical profile on
@@ -285,21 +288,21 @@ def _track_profiles(case: Case, surfaces: list[str]) -> list[_Profile]:
     s = np.array(surfaces)
     out = []
     if tr.vertical:
-        out.append(_Profile("vertical", "vertical", np.char.startswith(s, "running_").astype(float)))
+        out.append(TrackProfile("vertical", "vertical", np.char.startswith(s, "running_").astype(float)))
     if tr.cross_level:
-        out.append(_Profile("cross_level", "cross_level",
+        out.append(TrackProfile("cross_level", "cross_level",
                             0.5 * (s == "running_left") - 0.5 * (s == "running_right")))
     if tr.alignment:
         left = np.char.startswith(s, "guide_") & np.char.endswith(s, "_left")
         right = np.char.startswith(s, "guide_") & np.char.endswith(s, "_right")
-        out.append(_Profile("alignment", "alignment", left * 1.0 - right * 1.0))
+        out.append(TrackProfile("alignment", "alignment", left * 1.0 - right * 1.0))
     if tr.width_variation:
         for level in ("upper", "lower"):
-            out.append(_Profile(f"width_{level}", "alignment", 0.5 * np.char.startswith(s, f"guide_{level}_")))
+            out.append(TrackProfile(f"width_{level}", "alignment", 0.5 * np.char.startswith(s, f"guide_{level}_")))
     return out
 
 
-def _temporal_psd(case: Case, kind: str, speed: float, frequency_hz: np.ndarray) -> np.ndarray:
+def temporal_track_psd(case: Case, kind: str, speed: float, frequency_hz: np.ndarray) -> np.ndarray:
     """One-sided temporal PSD of a profile seen at speed v, m^2/Hz.
 
     ``S_t(f) = scale^2 S(Omega) 2 pi / v`` at ``Omega = 2 pi f / v`` for wavelengths
@@ -365,7 +368,7 @@ def _line_amplitudes(system: _LinearSystem, lines: list[_Line]) -> np.ndarray:
     return y[:, np.arange(f.size), np.arange(f.size)]
 
 
-def _random_psd(system: _LinearSystem, profiles: list[_Profile], frequency_hz: np.ndarray) -> np.ndarray:
+def _random_psd(system: _LinearSystem, profiles: list[TrackProfile], frequency_hz: np.ndarray) -> np.ndarray:
     """One-sided acceleration PSD per channel under the track profiles, (n_ch, n_f).
 
     ``S_y(f) = sum_p |sum_i H_yi(omega) g_ip exp(i omega a_i / v)|^2 S_p,t(f)``: tyre i at
@@ -379,7 +382,7 @@ def _random_psd(system: _LinearSystem, profiles: list[_Profile], frequency_hz: n
     v = system.speed
     gains = np.stack([p.gains for p in profiles], axis=1)                     # (n_t, n_p)
     H = system.accelerations(f, gains, delayed=True)                          # (n_ch, n_f, n_p)
-    S = np.stack([_temporal_psd(system.case, p.kind, v, f) for p in profiles], axis=1)  # (n_f, n_p)
+    S = np.stack([temporal_track_psd(system.case, p.kind, v, f) for p in profiles], axis=1)  # (n_f, n_p)
     return np.einsum("cfp,fp->cf", np.abs(H) ** 2, S)
 
 
@@ -629,7 +632,7 @@ def _metrics(case: Case, system: _LinearSystem) -> dict:
     f_oor = oor_frequency_hz(system.speed_kmh, circumference)
     fmin, fmax = SPERLING_BAND_HZ[0], min(SPERLING_BAND_HZ[1], fs / 2)
 
-    profiles = _track_profiles(case, system.surfaces)
+    profiles = track_profiles(case, system.surfaces)
     f_lo, f_hi = _track_band_hz(case, v)
     grid = _grid(fs, f_lo, f_hi) if profiles else _grid(fs, 1.0, 0.0)
     psd = _random_psd(system, profiles, grid.f)                         # (n_ch, n_grid)
@@ -678,7 +681,7 @@ def linear_response(case: Case, speed_kmh: float, frequency_hz=None) -> LinearRe
     if f.ndim != 1 or np.any(f <= 0) or not np.all(np.isfinite(f)):
         raise ValueError("frequency_hz must be a 1-D array of finite frequencies > 0 Hz")
     system = _LinearSystem(case, speed_kmh)
-    profiles = _track_profiles(case, system.surfaces)
+    profiles = track_profiles(case, system.surfaces)
     psd = _random_psd(system, profiles, f)
     lines = _deterministic_lines(case, system)
     A = _line_amplitudes(system, lines)

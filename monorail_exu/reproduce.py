@@ -713,7 +713,6 @@ def _conclusion(facts: dict, key: str) -> str:
 def paper_readme(rep: Reproduction) -> str:
     """``results/paper/README.md``: every figure beside the study's statement."""
     f = rep.facts
-    t3 = rep.tables["table3_wavelength"]
     t4 = rep.tables["table4_frequency"]
     lift = f["liftoff_mm"]
     inc = f["sperling_increase"]
@@ -760,11 +759,11 @@ def paper_readme(rep: Reproduction) -> str:
         "| Fig. 11, Table 4 `fig11.png`, `table4_frequency.csv` | simulated and measured dominant frequencies agree | "
         + "; ".join(f"{r['speed_kmh']:g} km/h: {r['measured_frequency_hz']:.2f} / {r['simulated_frequency_hz']:.2f} Hz" for r in t4)
         + " (measured / simulated) |",
-        f"| Fig. 12 `fig12.png` | out-of-round raises W, especially at low speed | W rises by "
+        "| Fig. 12 `fig12.png` | out-of-round raises W, especially at low speed | W rises by "
         + ", ".join(f"{inc[v]:+.2f} at {v:g} km/h" for v in inc)
         + f"; the largest rise is at {largest:g} km/h "
         + ("(the lowest speed: agrees)" if largest == lowest else "(not at the lowest speed: see below)") + " |",
-        f"| Fig. 13, Table 5 `fig13.png`, `table5_parameters.csv` | 2-DOF vertical model, equations (9)–(10) | "
+        "| Fig. 13, Table 5 `fig13.png`, `table5_parameters.csv` | 2-DOF vertical model, equations (9)–(10) | "
         f"2-DOF: {f['two_dof_hz'][0]:.2f} and {f['two_dof_hz'][1]:.2f} Hz; full model: car-body bounce "
         f"{f['carbody_bounce_hz']:.2f} Hz, bogie bounce {f['bogie_bounce_hz']:.2f} Hz |",
         "| Fig. 14 `fig14.png`, `fig14_scaling.csv` | stiffer air springs and a heavier car body reduce the vibration; "
@@ -777,7 +776,7 @@ def paper_readme(rep: Reproduction) -> str:
         "",
         "## Magnitudes",
         "",
-        f"6 mm is large for this vehicle. The out-of-round frequency v/C is "
+        "6 mm is large for this vehicle. The out-of-round frequency v/C is "
         + ", ".join(f"{x:.2f} Hz at {v:g} km/h" for v, x in f["oor_frequency_hz"].items())
         + f"; the bogie bounce mode is at {f['bogie_bounce_hz']:.2f} Hz, so near 60 km/h the excitation",
         "meets the bogie's resonance and the car-body line is strongest there. The tyres keep contact at 6 mm",

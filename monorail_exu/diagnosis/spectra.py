@@ -30,9 +30,9 @@ import scipy.linalg
 
 from ..analysis.spectra import welch_psd, welch_segment_count
 from ..case import Case
+from ..frequency import temporal_track_psd, track_profiles
 from ..linear import input_matrices, linearize, sensor_matrix
 from ..modes import static_model
-from ..track import fra_psd
 
 log = logging.getLogger(__name__)
 
@@ -416,60 +416,6 @@ class VehicleSystem:
 # --------------------------------------------------------------------------------------
 # the track irregularity
 # --------------------------------------------------------------------------------------
-@dataclass
-class TrackProfile:
-    """One independent irregularity profile and its gain under every tyre."""
-
-    name: str
-    kind: str
-    gains: np.ndarray
-
-
-def track_profiles(case: Case, surfaces: list[str]) -> list[TrackProfile]:
-    """Independent profiles of the case's track spectrum and how they enter the tyres.
-
-    As :func:`monorail_exu.track.build_track_surfaces`: one vertical profile on both
-    running surfaces, the cross level as +-c/2, the alignment +1 on the left and -1 on
-    the right guide surfaces, a width variation +w/2 on both sides of its level.
-    """
-    tr = case.track
-    if tr.shaker is not None or tr.scale == 0 or tr.profile_csv is not None:
-        return []
-    s = np.array(surfaces)
-    out = []
-    if tr.vertical:
-        out.append(TrackProfile("vertical", "vertical", np.char.startswith(s, "running_").astype(float)))
-    if tr.cross_level:
-        out.append(TrackProfile("cross_level", "cross_level",
-                                0.5 * (s == "running_left") - 0.5 * (s == "running_right")))
-    if tr.alignment:
-        left = np.char.startswith(s, "guide_") & np.char.endswith(s, "_left")
-        right = np.char.startswith(s, "guide_") & np.char.endswith(s, "_right")
-        out.append(TrackProfile("alignment", "alignment", left * 1.0 - right * 1.0))
-    if tr.width_variation:
-        for level in ("upper", "lower"):
-            out.append(TrackProfile(f"width_{level}", "alignment",
-                                    0.5 * np.char.startswith(s, f"guide_{level}_")))
-    return out
-
-
-def temporal_track_psd(case: Case, kind: str, speed: float, frequency_hz) -> np.ndarray:
-    """One-sided temporal PSD of a profile seen at speed v, m^2/Hz.
-
-    ``S_t(f) = scale^2 S(Omega) 2 pi / v`` at ``Omega = 2 pi f / v`` for wavelengths
-    strictly inside the case's band, zero elsewhere (FRA spectra of
-    :func:`monorail_exu.track.fra_psd`).
-    """
-    tr = case.track
-    lam_min, lam_max = tr.wavelength_band_m
-    f = np.asarray(frequency_hz, dtype=float)
-    inside = (f > speed / lam_max) & (f < speed / lam_min)
-    out = np.zeros_like(f)
-    om = 2 * np.pi * f[inside] / speed
-    out[inside] = tr.scale ** 2 * fra_psd(om, kind, tr.track_class) * 2 * np.pi / speed
-    return out
-
-
 def track_response_psd(system: VehicleSystem, frequency_hz) -> np.ndarray:
     """PSD of every channel under the case's track irregularity, (m/s^2)^2/Hz, (n_ch, n_f)."""
     f = np.asarray(frequency_hz, dtype=float)

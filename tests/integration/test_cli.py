@@ -1,6 +1,5 @@
 """The command line: every case runs in smoke mode; bad input exits 2 and writes nothing."""
 import json
-from pathlib import Path
 
 import pytest
 import yaml

@@ -240,24 +240,10 @@ def test_written_spectra_recompute_the_metric(store, tmp_path):
 # the command line and bad input
 # --------------------------------------------------------------------------------------
 def _main(argv: list[str]) -> int:
-    """``monorail-exu`` with the diagnose command (hooked in if cli.py lacks it)."""
-    from monorail_exu import cli
-    from monorail_exu.diagnosis.cli import add_diagnose_parser
+    """``monorail-exu`` itself."""
+    from monorail_exu.cli import main
 
-    original = cli.build_parser
-
-    def build_parser():
-        p = original()
-        sub = next(a for a in p._actions if a.__class__.__name__ == "_SubParsersAction")
-        if "diagnose" not in sub.choices:
-            add_diagnose_parser(sub)
-        return p
-
-    cli.build_parser = build_parser
-    try:
-        return cli.main(argv)
-    finally:
-        cli.build_parser = original
+    return main(argv)
 
 
 def test_command_line_writes_the_diagnosis(store, tmp_path, capsys):

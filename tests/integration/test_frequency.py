@@ -89,7 +89,7 @@ def test_modal_sweep_equals_direct_solve():
     modal = F._LinearSystem(case, 55.0, channels)
     direct = F._LinearSystem(case, 55.0, channels, method="direct")
     assert modal.method == "modal" and direct.method == "direct"
-    profiles = F._track_profiles(case, modal.surfaces)
+    profiles = F.track_profiles(case, modal.surfaces)
     assert [p.name for p in profiles] == ["vertical", "cross_level", "alignment", "width_upper", "width_lower"]
     f = np.linspace(0.5, 40.0, 333)
     np.testing.assert_allclose(F._random_psd(modal, profiles, f), F._random_psd(direct, profiles, f),
@@ -107,7 +107,7 @@ def test_profile_variance_equals_band_integral():
     lo, hi = F._track_band_hz(case, speed)
 
     def band(kind, f1, f2):
-        return quad(lambda f: float(F._temporal_psd(case, kind, speed, np.array([f]))[0]), f1, f2,
+        return quad(lambda f: float(F.temporal_track_psd(case, kind, speed, np.array([f]))[0]), f1, f2,
                     limit=200)[0]
 
     vertical = 0.5 * (surfaces.running_left.z + surfaces.running_right.z)

@@ -13,7 +13,7 @@ from scipy.signal import welch
 from monorail_exu.errors import CaseError
 from monorail_exu.measurement import read_measurement
 from monorail_exu.synth import (DESCRIPTION, SCATTER_KEYS, _wheel_layout, add_synth_parser, base_case_dict,
-                                synth_command, synthesize)
+                                synthesize)
 from monorail_exu.wheels import in_phase_equivalent, resolve_harmonics
 
 DRIVING = [f"driving_{b}_{a}_{s}" for b in ("front", "rear") for a in (1, 2) for s in ("left", "right")]
@@ -266,13 +266,6 @@ def test_other_seed_other_track_without_any_other_nuisance():
 
 
 def test_cli_main_runs_synth(tmp_path):
-    from monorail_exu.cli import build_parser
-
-    parser = build_parser()
-    try:
-        parser.parse_args(["synth", "--effect", "none", "--out", str(tmp_path / "x")])
-    except SystemExit:
-        pytest.skip("monorail_exu/cli.py does not register the synth sub-command yet")
     from monorail_exu.cli import main
 
     assert main(["synth", "--effect", "wheel_polygon", "--order", "1", "--out", str(tmp_path / "x")]) == 2
