@@ -26,8 +26,8 @@ Sources. Random response of a linear system ``S_y = |H|^2 S_u`` and the
 space-to-time conversion ``S_t(f) = S(Omega) 2 pi / v`` at ``Omega = 2 pi f / v``:
 D. E. Newland, *An Introduction to Random Vibrations, Spectral and Wavelet
 Analysis*, 3rd ed., Longman 1993 (transmission of random vibration, several
-correlated inputs). FRA spectra: ``shared/notes/domain.md`` section 3.1. Sperling index
-(GB 5599-85 / GB/T 5599-2019): ``domain.md`` section 1.1. Expected periodogram
+correlated inputs). FRA spectra: ``docs/references.md`` §3. Sperling index
+(GB 5599-85 / GB/T 5599-2019): ``docs/references.md`` §1. Expected periodogram
 (spectrum convolved with Fejer's kernel): D. B. Percival and A. T. Walden,
 *Spectral Analysis for Physical Applications*, Cambridge 1993, ch. 6. Moments of
 the Rice distribution (sine plus Gaussian noise, raw moments through Kummer's
@@ -458,7 +458,7 @@ def sperling_expectation(frequency_hz, random_ms, deterministic_amplitude=0.0, d
 
     Notes
     -----
-    GB 5599-85 / GB/T 5599-2019 spectral form, ``domain.md`` section 1.1; Rice moments:
+    GB 5599-85 / GB/T 5599-2019 spectral form, ``docs/references.md`` §1; Rice moments:
     S. O. Rice, Bell Syst. Tech. J. 24 (1945), part III. Checked against a Monte-Carlo
     mean of :func:`~monorail_exu.analysis.sperling.sperling_index` (within 0.15 %).
     """

@@ -20,10 +20,9 @@ Sources
 - FRA track spectra (Zhai / Garg-Dukkipati form used in the Chinese
   literature): W. Zhai, *Vehicle-Track Coupled Dynamics*; V. K. Garg and
   R. V. Dukkipati, *Dynamics of Railway Vehicle Systems*, Academic Press 1984;
-  FRA "Statistical representations of track geometry" (1980).  Collected in
-  ``shared/notes/domain.md`` section 3.1 (tag [K]: re-check against the
-  standard before release).
-- Harmonic superposition / IFFT synthesis: ``domain.md`` section 3.2.
+  FRA "Statistical representations of track geometry" (1980); collected in
+  ``docs/references.md`` §3.
+- Harmonic superposition / IFFT synthesis: ``docs/references.md`` §3.
 - Wheel OOR study (doi:10.1177/1461348419825605): modified US 6th spectrum,
   wavelengths 0.5-10 m, amplitude scaled.
 
@@ -65,7 +64,7 @@ FRA_K = 0.25
 
 #: FRA track classes 1..6: roughness ``A_v`` (vertical profile) and ``A_a``
 #: (alignment) in cm^2*rad/m, corner frequencies ``Omega_s`` and ``Omega_c`` in
-#: rad/m (domain.md section 3.1, table of the Zhai / Garg-Dukkipati form).
+#: rad/m (``docs/references.md`` §3, the Zhai / Garg-Dukkipati form).
 FRA_CLASSES: dict[int, dict[str, float]] = {
     1: {"A_v": 1.2107, "A_a": 3.3634, "Omega_s": 0.6046, "Omega_c": 0.8245},
     2: {"A_v": 1.0181, "A_a": 1.2107, "Omega_s": 0.9308, "Omega_c": 0.8245},
@@ -152,7 +151,7 @@ def fra_psd(omega, kind: str = "vertical", track_class: int = 6) -> np.ndarray:
 
     Notes
     -----
-    Zhai / Garg-Dukkipati form of the FRA spectra (domain.md section 3.1).
+    Zhai / Garg-Dukkipati form of the FRA spectra (``docs/references.md`` §3).
     Known answer: class 6, vertical, Omega = 1 rad/m:
     ``0.25*0.0339*0.8245**2 / (1*(1 + 0.8245**2)) = 3.4297e-3 cm^2/(rad/m)
     = 3.4297e-7 m^2/(rad/m)``.
@@ -221,7 +220,7 @@ def band_variance(
 
     Notes
     -----
-    Known answers (domain.md section 3.1, band 0.5-10 m): class 6 standard
+    Known answers (``docs/references.md`` §3, band 0.5-10 m): class 6 standard
     deviation 0.635 mm (vertical and alignment), 1.14 mm (cross level).
     """
     _check_kind(kind)
@@ -369,7 +368,7 @@ def generate_profile(
 
     Notes
     -----
-    Harmonic superposition evaluated by an inverse FFT (domain.md section 3.2):
+    Harmonic superposition evaluated by an inverse FFT (``docs/references.md`` §3):
     lines at ``Omega_k = k*dOmega``, ``dOmega = 2*pi/P``, with random phases
     ``phi_k ~ U(0, 2*pi)`` from :func:`numpy.random.default_rng` and
     deterministic amplitudes ``sqrt(2*P_k)``, so that::

@@ -64,7 +64,7 @@ def test_band_sigma_class6(kind, sigma_mm):
 
 
 def test_band_sigma_table_and_scale():
-    # domain.md section 3.1 table, vertical / alignment, classes 1 and 5
+    # docs/references.md §3, vertical / alignment, classes 1 and 5
     assert math.sqrt(band_variance("vertical", 1)) * 1e3 == pytest.approx(3.80, abs=0.01)
     assert math.sqrt(band_variance("alignment", 1)) * 1e3 == pytest.approx(6.33, abs=0.01)
     assert math.sqrt(band_variance("vertical", 5)) * 1e3 == pytest.approx(1.58, abs=0.01)
