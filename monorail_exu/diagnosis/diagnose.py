@@ -70,7 +70,8 @@ class HypothesisResult:
         return self.fit.effect
 
     def as_dict(self) -> dict:
-        return {"effect": self.effect, "score": round(self.score, 4), "parameters": _plain(self.fit.parameters),
+        return {"effect": self.effect, "score": round(self.score, 4),
+                "parameters": contract_parameters(self.effect, self.fit.parameters),
                 "gap_after": round(self.gap_after, 4)}
 
 
@@ -168,7 +169,8 @@ class Diagnosis:
             "noise_floor": {k: float(f"{v:.4g}") for k, v in self.noise_floor.items()},
             "gap": gap,
             "hypotheses": [h.as_dict() for h in self.hypotheses],
-            "verdict": {"effect": verdict.effect, "parameters": _plain(verdict.fit.parameters)},
+            "verdict": {"effect": verdict.effect,
+                        "parameters": contract_parameters(verdict.effect, verdict.fit.parameters)},
             "shrinkage": {
                 "metric": METRIC,
                 "fit_runs": list(self.fit_runs),
@@ -178,6 +180,10 @@ class Diagnosis:
                 "ratio": round(float(self.ratio), 4),
             },
         }
+        details = {h.effect: extra for h in self.hypotheses
+                   if (extra := extra_parameters(h.effect, h.fit.parameters))}
+        if details:
+            out["details"] = details
         if self.confirmation is not None:
             out["confirmation"] = _plain(self.confirmation)
         return out
@@ -185,6 +191,32 @@ class Diagnosis:
     def to_json(self, indent: int = 2) -> str:
         """``diagnosis.json`` as text."""
         return json.dumps(self.to_dict(), indent=indent)
+
+
+#: The parameters docs/diagnosis-output.md defines for each effect (the JSON contract);
+#: everything else a fit finds (the rolling circumference, a defect's length) goes
+#: to the top-level ``details`` of diagnosis.json.
+CONTRACT_PARAMETERS = {
+    "none": (),
+    "wheel_oor": ("eccentricity_mm", "bogie"),
+    "wheel_polygon": ("order", "amplitude_mm", "bogie"),
+    "beam_span": ("span_m",),
+    "carbody_flexible_mode": ("frequency_hz", "damping_ratio", "modal_mass_kg"),
+    "parameter_mismatch": ("parameter", "factor"),
+    "local_defect": ("position_m",),
+}
+
+
+def contract_parameters(effect: str, parameters: dict) -> dict:
+    """The parameters of an effect as the output contract names them."""
+    keys = CONTRACT_PARAMETERS.get(effect, ())
+    return {k: v for k, v in _plain(parameters).items() if k in keys}
+
+
+def extra_parameters(effect: str, parameters: dict) -> dict:
+    """What a fit found beyond the contract's parameters."""
+    keys = CONTRACT_PARAMETERS.get(effect, ())
+    return {k: v for k, v in _plain(parameters).items() if k not in keys}
 
 
 def _explained_wavelength(fit: Fit) -> float | None:

@@ -192,6 +192,14 @@ def test_json_follows_the_contract(store):
         assert j["shrinkage"]["ratio"] == pytest.approx(j["shrinkage"]["after"] / j["shrinkage"]["before"],
                                                         abs=1e-3)
         assert not set(j["shrinkage"]["fit_runs"]) & set(j["shrinkage"]["holdout_runs"])
+        contract = {"none": set(), "wheel_oor": {"eccentricity_mm", "bogie"},
+                    "wheel_polygon": {"order", "amplitude_mm", "bogie"}, "beam_span": {"span_m"},
+                    "carbody_flexible_mode": {"frequency_hz", "damping_ratio", "modal_mass_kg"},
+                    "parameter_mismatch": {"parameter", "factor"}, "local_defect": {"position_m"}}
+        for h in j["hypotheses"] + [j["verdict"]]:
+            assert set(h["parameters"]) <= contract[h["effect"]], h
+        if j["verdict"]["effect"] == "wheel_oor":
+            assert set(j["verdict"]["parameters"]) == {"eccentricity_mm", "bogie"}
     single = store.diagnosis("wheel_oor_single").to_dict()["shrinkage"]
     assert single["fit_runs"] == ["run_60kmh.csv[0:20]"]
     assert single["holdout_runs"] == ["run_60kmh.csv[20:40]"]
