@@ -605,6 +605,7 @@ def reproduce(out: str | Path = "results/paper", quick: bool = False, workers: i
     log.info("parameter scalings (%s)", settings.sweep_mode)
     rep.tables["fig14_scaling"] = fig14_sweep(settings)
     _collect_facts(rep, case)
+    log.info("figures, tables and the diagnosis of the synthetic field test")
 
     with staged_folder(out, force=force) as tmp:
         fig, data = fig02_irregularity(case)
@@ -834,6 +835,8 @@ def paper_readme(rep: Reproduction) -> str:
 
 
 def reproduce_command(args) -> int:
+    if not args.quiet:
+        log.setLevel(logging.INFO)   # one line per stage on stderr
     rep = reproduce(args.out, quick=args.quick, workers=args.workers)
     print(f"wrote the study's figures and tables to {args.out} ({rep.facts['mode']} mode)")
     return 0
@@ -844,4 +847,5 @@ def add_reproduce_parser(subparsers) -> None:
     p.add_argument("--quick", action="store_true", help="short runs and the linear path for sweeps (< 3 min)")
     p.add_argument("--out", default="results/paper", help="target folder (default results/paper)")
     p.add_argument("--workers", type=int, help="worker processes for the sweeps (default: all cores)")
+    p.add_argument("--quiet", action="store_true", help="no stage messages")
     p.set_defaults(func=reproduce_command)
