@@ -45,7 +45,7 @@ from scipy.special import gammaln, hyp1f1
 
 from .analysis.sperling import SPERLING_CONSTANT_CM, sperling_weighting
 from .case import Case
-from .linear import input_matrices, linearize, sensor_matrix
+from .linear import channel_matrix, input_matrices, linearize
 from .metrics import STUDY_CHANNELS, oor_frequency_hz
 from .modes import static_model
 from .track import fra_psd
@@ -175,14 +175,7 @@ class _LinearSystem:
         if channels is None:
             channels = [f"{s}_{ax}" for s in model.vehicle.sensors for ax in _AXES]
         self.channels = list(channels)
-        rows = {}
-        for ch in self.channels:
-            sensor, _, axis = ch.rpartition("_")
-            if sensor not in model.vehicle.sensors or axis not in _AXES:
-                raise ValueError(f"unknown channel '{ch}' (sensors: {', '.join(model.vehicle.sensors)})")
-            if sensor not in rows:
-                rows[sensor] = sensor_matrix(model, sensor)
-        R = np.array([rows[ch.rpartition("_")[0]][_AXES.index(ch[-1])] for ch in self.channels])
+        R = channel_matrix(model, self.channels)
         self.M, self.C, self.K, self.R = lin.M, lin.C, lin.K, R
         self.B, self.Bd = B, Bd
         n = lin.M.shape[0]

@@ -179,3 +179,23 @@ def sensor_matrix(model: Model, sensor: str) -> np.ndarray:
     if model.bending is not None and sensor in model.bending["shape"]:
         out[2, mbs.GetNodeODE2Index(model.bending["node"])] = model.bending["shape"][sensor]
     return out
+
+
+def channel_matrix(model: Model, channels: list[str]) -> np.ndarray:
+    """Displacement per system coordinate of each channel ``<sensor>_<axis>``, (n_ch, n).
+
+    Raises
+    ------
+    ValueError
+        A channel that is not an axis of one of the vehicle's sensors.
+    """
+    rows = {}
+    out = []
+    for ch in channels:
+        sensor, _, axis = ch.rpartition("_")
+        if sensor not in model.vehicle.sensors or axis not in "xyz" or len(axis) != 1:
+            raise ValueError(f"unknown channel '{ch}' (sensors: {', '.join(model.vehicle.sensors)})")
+        if sensor not in rows:
+            rows[sensor] = sensor_matrix(model, sensor)
+        out.append(rows[sensor]["xyz".index(axis)])
+    return np.array(out)

@@ -31,7 +31,7 @@ import scipy.linalg
 from ..analysis.spectra import welch_psd, welch_segment_count
 from ..case import Case
 from ..frequency import temporal_track_psd, track_profiles
-from ..linear import input_matrices, linearize, sensor_matrix
+from ..linear import channel_matrix, input_matrices, linearize
 from ..modes import static_model
 
 log = logging.getLogger(__name__)
@@ -46,7 +46,6 @@ OVERSAMPLING = 8
 #: Half-width of the smearing kernel, Hz (Hann side lobes below -90 dB beyond it).
 KERNEL_HALF_WIDTH_HZ = 4.0
 
-_AXES = "xyz"
 
 #: Largest m n k of one matrix product: OpenBLAS runs zgemm single-threaded below 2^16;
 #: threaded products of small matrices are very slow on a loaded machine (threads wait
@@ -291,16 +290,7 @@ class VehicleSystem:
         lin = linearize(model)
         B, Bd = input_matrices(model)
         self.channels = list(channels)
-        rows = {}
-        R = []
-        for ch in self.channels:
-            sensor, _, axis = ch.rpartition("_")
-            if sensor not in model.vehicle.sensors or axis not in _AXES:
-                raise ValueError(f"channel '{ch}' is not a sensor axis of the vehicle")
-            if sensor not in rows:
-                rows[sensor] = sensor_matrix(model, sensor)
-            R.append(rows[sensor][_AXES.index(axis)])
-        self.R = np.array(R)
+        self.R = channel_matrix(model, self.channels)
         self.M, self.C, self.K = lin.M, lin.C, lin.K
         self.B, self.Bd = B, Bd
         self.labels = lin.labels
