@@ -85,33 +85,35 @@ class TractionLink(Strict):
     longitudinal_damping: NonNegative
 
 
-class DrivingTyre(Strict):
+class RubberTyre(Strict):
+    """What every tyre has: its unloaded radius and the Fiala slip parameters."""
+
+    radius: Positive
+    cornering_stiffness: NonNegative
+    friction: tuple[Positive, Positive]
+
+    _check_friction = field_validator("friction")(classmethod(lambda cls, v: _friction(v)))
+
+
+class DrivingTyre(RubberTyre):
+    """Driving tyres on the top of the beam: 2 axles x 2 tyres per bogie."""
+
     per_bogie: Literal[4] = 4
     wheelbase: Positive
     lateral_spacing: Positive
-    radius: Positive
     vertical_stiffness: Positive
     vertical_damping: NonNegative
     spin_inertia: Positive
     slip_stiffness: NonNegative
-    cornering_stiffness: NonNegative
-    friction: tuple[Positive, Positive]
-
-    _check_friction = field_validator("friction")(classmethod(lambda cls, v: _friction(v)))
 
 
-class SideTyre(Strict):
+class SideTyre(RubberTyre):
     """A tyre pressing on a side of the beam (vertical axis): guide or stabilizing."""
 
     depth: float
-    radius: Positive
     radial_stiffness: Positive
     radial_damping: NonNegative
     preload: NonNegative
-    cornering_stiffness: NonNegative
-    friction: tuple[Positive, Positive]
-
-    _check_friction = field_validator("friction")(classmethod(lambda cls, v: _friction(v)))
 
 
 class GuideTyre(SideTyre):

@@ -269,7 +269,7 @@ def stft(x, fs, window_s=2.0, overlap=0.75, detrend=True):
     ``scipy.signal.ShortTimeFFT`` with ``scale_to="magnitude"`` (window sum = 1), lines
     doubled except DC/Nyquist (as :func:`amplitude_spectrum` with a Hann window).
     Known answer: a sine of amplitude 0.3 m/s^2 at 5.0 Hz, 2 s windows, gives 0.3 at the
-    5.0 Hz line in every column. Settings after domain notes §6 (2-5 s Hann, 75-90 %).
+    5.0 Hz line in every column. Typical settings for wheel defects: 2-5 s Hann windows, 75-90 % overlap.
     """
     x = _as_signal(x)
     fs = _positive(fs, "fs")
@@ -373,7 +373,7 @@ def wavelength(speed, frequency_hz):
     -------
     float or ndarray
         Wavelength in m. Known answer: 60 km/h (16.667 m/s) at 5.603 Hz gives 2.9745 m,
-        the rolling circumference of the Chongqing tyre (domain notes §0.1).
+        the rolling circumference of the Chongqing tyre (``docs/references.md`` §4).
     """
     v = np.asarray(speed, dtype=float)
     f = np.asarray(frequency_hz, dtype=float)
@@ -430,8 +430,8 @@ def order_spectrum(x, fs, speed, window="hann", detrend=True, distance_step=None
 
     Notes
     -----
-    Order tracking by angular/distance resampling (domain notes §6). Known answer: a
-    sine at v/2.974 Hz gives its line at 1/2.974 = 0.3362 per m at 40 and at 70 km/h.
+    Order tracking by distance resampling: a wheel defect is then one line at 1/C.
+    Known answer: a sine at v/2.974 Hz gives its line at 1/2.974 = 0.3362 per m at 40 and at 70 km/h.
     """
     x = _as_signal(x)
     fs = _positive(fs, "fs")

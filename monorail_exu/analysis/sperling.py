@@ -124,7 +124,7 @@ def sperling_filter_magnitude(frequency_hz, direction="vertical"):
     -------
     float or ndarray
         |B(f)|, dimensionless. Known answer: B_v(1 Hz) = 0.489, B_v(8 Hz) = 0.638
-        (domain notes §1.3, after Forstberg, "Ride comfort and motion sickness in tilting
+        (``docs/references.md`` §1, after Forstberg, "Ride comfort and motion sickness in tilting
         trains", KTH 2000).
     """
     _direction(direction)
@@ -221,7 +221,7 @@ def sperling_index(acc, fs, direction="vertical", segment_s=5.0, method="spectra
     Notes
     -----
     Known answer: a vertical sine of 1 m/s^2 peak at 1 Hz gives
-    0.896 (100^3 * 0.325 / 1)^0.1 = 3.187 (domain notes §1.1 table: 3.19).
+    0.896 (100^3 * 0.325 / 1)^0.1 = 3.187 (``docs/references.md`` §1).
     """
     acc = _as_signal(acc, "acc")
     fs = _positive(fs, "fs")

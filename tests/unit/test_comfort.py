@@ -14,7 +14,7 @@ from monorail_exu.analysis import (
     weighting_magnitude,
 )
 
-# Independent table (domain notes §2.1): f1, f2, f3, f4, Q2, f5, Q3, f6, Q4, K.
+# Independent table (docs/references.md §2): f1, f2, f3, f4, Q2, f5, Q3, f6, Q4, K.
 # Wk: ISO 2631-1 writes the step section monic, i.e. K = (f5/f6)^2 in this form.
 PARAMS = {
     "Wb": (0.4, 100, 16.0, 16.0, 0.63, 2.5, 0.8, 4.0, 0.8, 0.4),

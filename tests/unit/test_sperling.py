@@ -70,7 +70,7 @@ def test_weighting_rejects_bad_arguments():
 
 
 def test_filter_magnitude_against_domain_table():
-    # domain notes §1.3 table of B_v (3 decimals)
+    # B_v at tabulated frequencies (3 decimals)
     f = [0.5, 1.0, 2.0, 3.7, 5.9, 8.0, 10.0, 20.0]
     expected = [0.337, 0.489, 0.610, 0.751, 0.795, 0.638, 0.492, 0.214]
     np.testing.assert_allclose(sperling_filter_magnitude(f), expected, atol=1.5e-3)
@@ -90,7 +90,7 @@ def test_pure_sinusoid_at_bin_frequency_equals_closed_form(frequency_hz, amplitu
 
 def test_one_metre_per_second_squared_at_1hz_gives_3_19():
     W = sperling_index(sine(1.0, 1.0), FS)
-    assert W == pytest.approx(3.19, abs=0.005)  # domain notes §1.3: 3.19
+    assert W == pytest.approx(3.19, abs=0.005)  # 0.896 (100^3 0.325 / 1)^0.1
 
 
 def test_two_tones_combine_as_tenth_power_sum():
@@ -163,7 +163,7 @@ def test_filter_variant_close_to_spectral_at_8hz():
     x = sine(8.0, 1.0)
     spectral = sperling_index(x, FS)
     filtered = sperling_index(x, FS, method="filter")
-    assert spectral == pytest.approx(3.48, abs=0.01)  # domain notes §1.3
+    assert spectral == pytest.approx(3.48, abs=0.01)  # the spectral form at 8 Hz
     assert filtered == pytest.approx(spectral, rel=0.02)
 
 
