@@ -301,6 +301,8 @@ def _make_pre_step(model: Model):
     normal_force, deflection = model.normal_force, model.deflection
     step = inputs.step
     next_report = [1.0]
+    # Q(q*) + K q* + C q*' as one product over (f_n, f_s, f_x, q*, q*')
+    force_map = np.hstack([tyres.force_matrix, K, C])
     # the state is at the end of the previous call's step, unless that step was
     # rejected and is now retried with a smaller one (t not beyond the last call)
     calls = {"t": 0.0, "t_state": 0.0}
@@ -328,7 +330,7 @@ def _make_pre_step(model: Model):
             u[driving] += w[0] * r
             ud[driving] += wd[0] * r + w[0] * rt * (speed / r_roll + psid)
         f_n, f_s, f_x, delta = tyres.contact_forces(q, qd, u, ud)
-        set_parameter(obj, "forceVector", tyres.generalized_forces(f_n, f_s, f_x) + K @ q + C @ qd)
+        set_parameter(obj, "forceVector", force_map @ np.concatenate((f_n, f_s, f_x, q, qd)))
         if normal_force is not None:
             i = int(round(t / step))
             if 0 <= i < n_t:

@@ -121,7 +121,8 @@ class RollingTyreSet:
         # slip, spin) and displacements (normal, heading of the slip axis)
         self._rates = np.vstack([self.J_n, self.J_s / self.speed, self.J_x[d], self.S])
         self._displacements = np.vstack([self.J_n, self.G_s])
-        self._forces_T = np.vstack([self.J_n, self.J_s, self.J_x[d]]).T.copy()
+        #: generalized force per (f_n, f_s, f_x of the driving tyres), shape (n_q, 2 n + n_driving)
+        self.force_matrix = np.vstack([self.J_n, self.J_s, self.J_x[d]]).T.copy()
         self._k_d, self._r_d = self.c_slip[d], self.r_roll[d]
         # the layout lists the driving tyres first: a slice is cheaper than fancy indexing
         self._d = slice(0, len(d)) if np.array_equal(d, np.arange(len(d))) else d
@@ -209,7 +210,7 @@ class RollingTyreSet:
 
     def generalized_forces(self, f_n, f_s, f_x):
         """Generalized forces on q of the given tyre forces (virtual power)."""
-        return self._forces_T @ np.concatenate((f_n, f_s, f_x))
+        return self.force_matrix @ np.concatenate((f_n, f_s, f_x))
 
     def forces(self, q, qd, u, ud, dR=None, dRd=None):
         """Exact generalized tyre forces at (q, qd) and the inputs, shape (n_q,)."""
