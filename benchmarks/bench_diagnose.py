@@ -1,6 +1,6 @@
 """Wall time of a diagnosis, and where it goes.
 
-Makes a synthetic field test (:func:`monorail_exu.synth.synthesize`: 4 runs of 60 s,
+Makes a synthetic field test (:func:`monorail_exu.diagnosis.synth.synthesize`: 4 runs of 60 s,
 40/50/60/70 km/h, wheel out-of-round of 1 mm on both bogies; simulation time not
 counted), then times ``diagnose`` on it (target: under 2 minutes on 2 cores) and prints
 the time per step and a cProfile summary of the slowest functions.
@@ -18,8 +18,8 @@ import time
 from pathlib import Path
 
 from monorail_exu.diagnosis import diagnose
-from monorail_exu.measurement import read_measurement
-from monorail_exu.synth import synthesize
+from monorail_exu.diagnosis.synth import synthesize
+from monorail_exu.files.measurement import read_measurement
 
 PARAMETERS = {
     "none": {},

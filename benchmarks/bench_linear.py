@@ -5,8 +5,8 @@ Usage::
     python benchmarks/bench_linear.py [--case cases/chongqing_oor.yaml] [--speed 60]
                                       [--repeat 50] [--runs 3]
 
-Times ``monorail_exu.frequency.linear_run_metrics`` (median of ``--repeat`` calls) and
-``monorail_exu.run.simulate_run`` plus ``flat_metrics`` (median of ``--runs``) on the
+Times ``monorail_exu.linear.path.linear_run_metrics`` (median of ``--repeat`` calls) and
+``monorail_exu.simulation.run.simulate_run`` plus ``flat_metrics`` (median of ``--runs``) on the
 same case and speed with its default settings, prints both and their ratio (target
 >= 100), then profiles the linear path with cProfile: where its time goes, by stage
 and by function.
@@ -21,10 +21,10 @@ import statistics
 import time
 from pathlib import Path
 
-from monorail_exu.case import load_case
-from monorail_exu.frequency import linear_run_metrics
-from monorail_exu.metrics import flat_metrics
-from monorail_exu.run import simulate_run
+from monorail_exu.config.case import load_case
+from monorail_exu.linear.path import linear_run_metrics
+from monorail_exu.simulation.metrics import flat_metrics
+from monorail_exu.simulation.run import simulate_run
 
 ROOT = Path(__file__).resolve().parents[1]
 

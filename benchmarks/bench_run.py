@@ -18,12 +18,12 @@ from pathlib import Path
 
 import numpy as np
 
-from monorail_exu.case import load_case
-from monorail_exu.excitation import tabulate_inputs
-from monorail_exu.layout import tyre_layout
-from monorail_exu.model import build_model
-from monorail_exu.run import simulate_run
-from monorail_exu.solve import SolverSettings
+from monorail_exu.config.case import load_case
+from monorail_exu.inputs.excitation import tabulate_inputs
+from monorail_exu.model.builder import build_model
+from monorail_exu.model.layout import tyre_layout
+from monorail_exu.model.solver import SolverSettings
+from monorail_exu.simulation.run import simulate_run
 
 CASE = Path(__file__).resolve().parents[1] / "cases" / "chongqing_oor.yaml"
 
@@ -53,7 +53,8 @@ def main() -> None:
     settings = SolverSettings(step, case.solver.spectral_radius)
     start = time.perf_counter()
     import exudyn as exu
-    from monorail_exu.solve import simulation_settings
+
+    from monorail_exu.model.solver import simulation_settings
 
     exu.SolveDynamic(model.mbs, simulation_settings(settings, best.simulated_s))
     floor = (time.perf_counter() - start) / n_steps * 1e6

@@ -7,7 +7,7 @@
    included. The full study's speed-up is estimated from the subset's serial time
    per task.
 3. Linear mode (the frequency-domain path), the full study, if
-   ``monorail_exu.frequency`` is importable.
+   ``monorail_exu.linear.path`` is importable.
 
 Targets: linear under 30 s; time domain under 10 min; speed-up at least 1.8 on 2 cores.
 Nothing is cached between the runs (each gets an empty folder)::
@@ -32,7 +32,7 @@ import tempfile
 import time
 from pathlib import Path
 
-from monorail_exu.study import load_study, run_study
+from monorail_exu.studies.study import load_study, run_study
 
 ROOT = Path(__file__).resolve().parents[1]
 STUDY = ROOT / "cases" / "studies" / "fig14_scaling.yaml"
@@ -118,8 +118,8 @@ def main(argv=None) -> int:
         ok &= best >= TARGET_SPEEDUP
 
     if not args.skip_linear:
-        if importlib.util.find_spec("monorail_exu.frequency") is None:
-            print("linear mode: monorail_exu.frequency is not available, skipped")
+        if importlib.util.find_spec("monorail_exu.linear.path") is None:
+            print("linear mode: monorail_exu.linear.path is not available, skipped")
         else:
             linear = dataclasses.replace(study, mode="linear")
             lin, t_lin = timed_run(linear, args.workers, args.progress)

@@ -6,13 +6,13 @@ and orchestrators (:func:`run_case`, :func:`simulate_run`).
 """
 __version__ = "0.1.0"
 
-from .analysis import *  # noqa: F401,F403  (sperling_index, amplitude_spectrum, ...)
-from .case import Case, load_case
-from .errors import CaseError, MeasurementError, SolverError
-from .linear import linearize, modes
-from .measurement import Measurement, read_measurement, write_measurement
-from .model import build_model
-from .response import Response
-from .run import CaseResult, RunResult, run_case, simulate_run
-from .solve import SolverSettings, solve
-from .vehicle import Vehicle, load_vehicle
+from monorail_exu.analysis import *  # noqa: F401,F403  (sperling_index, amplitude_spectrum, ...)
+from monorail_exu.config.case import Case, load_case
+from monorail_exu.config.vehicle import Vehicle, load_vehicle
+from monorail_exu.errors import CaseError, MeasurementError, SolverError
+from monorail_exu.files.measurement import Measurement, read_measurement, write_measurement
+from monorail_exu.model.builder import build_model
+from monorail_exu.model.linearize import linearize, modes
+from monorail_exu.model.solver import SolverSettings, solve
+from monorail_exu.response import Response
+from monorail_exu.simulation.run import CaseResult, RunResult, run_case, simulate_run

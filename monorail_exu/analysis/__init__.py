@@ -3,7 +3,7 @@
 Functions take plain arrays (acceleration in m/s^2, sampling rate ``fs`` in Hz), compute
 and return arrays or numbers; plotting is separate (:mod:`.plots`).
 """
-from .comfort import (
+from monorail_exu.analysis.comfort import (
     WEIGHTINGS,
     apply_weighting,
     en12299_comfort_class,
@@ -14,9 +14,9 @@ from .comfort import (
     weighting_filter,
     weighting_magnitude,
 )
-from .lines import line_amplitude
-from .plots import plot_amplitude_spectrum, plot_psd, plot_sperling_weighting, plot_stft
-from .spectra import (
+from monorail_exu.analysis.lines import line_amplitude
+from monorail_exu.analysis.plots import plot_amplitude_spectrum, plot_psd, plot_sperling_weighting, plot_stft
+from monorail_exu.analysis.spectra import (
     Spectrum,
     amplitude_spectrum,
     dominant_peak,
@@ -26,7 +26,7 @@ from .spectra import (
     welch_psd,
     welch_segment_count,
 )
-from .sperling import (
+from monorail_exu.analysis.sperling import (
     sperling_filter_magnitude,
     sperling_grade,
     sperling_index,

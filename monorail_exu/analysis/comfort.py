@@ -25,7 +25,7 @@ from numbers import Real
 import numpy as np
 from scipy import signal
 
-from .spectra import _as_signal, _positive, _samples
+from monorail_exu.analysis.spectra import _as_signal, _positive, _samples
 
 logger = logging.getLogger(__name__)
 

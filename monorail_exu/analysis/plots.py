@@ -9,7 +9,7 @@ from __future__ import annotations
 import numpy as np
 from matplotlib.figure import Figure
 
-from .sperling import sperling_filter_magnitude, sperling_weight_function, sperling_weighting
+from monorail_exu.analysis.sperling import sperling_filter_magnitude, sperling_weight_function, sperling_weighting
 
 _SPERLING_QUANTITIES = {
     "F": (sperling_weighting, "F(f) [-]"),

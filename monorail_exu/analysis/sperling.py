@@ -16,7 +16,7 @@ from numbers import Real
 
 import numpy as np
 
-from .spectra import (
+from monorail_exu.analysis.spectra import (
     _as_signal,
     _one_sided_factor,
     _positive,

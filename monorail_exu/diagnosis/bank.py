@@ -3,7 +3,7 @@
 Every hypothesis evaluates the linear vehicle of a *variant* of the baseline case (the
 baseline itself, or the baseline with a parameter scaled or the car-body bending mode
 enabled) at the speeds of the records. A variant is named by its dotted-key changes
-(:meth:`monorail_exu.case.Case.with_overrides`); its linear systems, transfer tables
+(:meth:`monorail_exu.config.case.Case.with_overrides`); its linear systems, transfer tables
 and track spectra are computed once and kept here.
 """
 from __future__ import annotations
@@ -14,12 +14,18 @@ from collections import OrderedDict
 
 import numpy as np
 
-from ..case import Case
-from ..schema import validate_model
-from ..vehicle import Vehicle, apply_overrides, apply_scale, vehicle_data
-from .records import Record
-from .spectra import (KERNEL_HALF_WIDTH_HZ, VehicleSystem, WelchGrid, quadrature, smear_matrix,
-                      track_response_psd)
+from monorail_exu.config.case import Case
+from monorail_exu.config.schema import validate_model
+from monorail_exu.config.vehicle import Vehicle, apply_overrides, apply_scale, vehicle_data
+from monorail_exu.diagnosis.records import Record
+from monorail_exu.diagnosis.spectra import (
+    KERNEL_HALF_WIDTH_HZ,
+    VehicleSystem,
+    WelchGrid,
+    quadrature,
+    smear_matrix,
+    track_response_psd,
+)
 
 log = logging.getLogger(__name__)
 
@@ -207,10 +213,10 @@ class ModelBank:
         key = (variant_key(changes), record.name, record.t0_s)
 
         def make():
-            from ..wheels import resolve_harmonics
-            from .lines import span_basis
-            from .spectra import line_kernel
-            from .transient import transient_psd
+            from monorail_exu.diagnosis.lines import span_basis
+            from monorail_exu.diagnosis.spectra import line_kernel
+            from monorail_exu.diagnosis.transient import transient_psd
+            from monorail_exu.inputs.wheels import resolve_harmonics
 
             case = self.case(changes)
             system = self.system(changes, record.speed_kmh)

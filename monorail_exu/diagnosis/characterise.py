@@ -20,10 +20,10 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy import stats
 
-from ..analysis.spectra import stft
-from .gap import log_ratio_db
-from .locate import Peak
-from .records import Record
+from monorail_exu.analysis.spectra import stft
+from monorail_exu.diagnosis.gap import log_ratio_db
+from monorail_exu.diagnosis.locate import Peak
+from monorail_exu.diagnosis.records import Record
 
 log = logging.getLogger(__name__)
 

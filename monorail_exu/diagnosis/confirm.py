@@ -26,13 +26,13 @@ import math
 
 import numpy as np
 
-from ..case import Case
-from ..run import simulate_run
-from .gap import gap_db
-from .lines import BOGIES, pattern_vectors
-from .locate import Nuisance
-from .records import Record
-from .spectra import measured_psd
+from monorail_exu.config.case import Case
+from monorail_exu.diagnosis.gap import gap_db
+from monorail_exu.diagnosis.lines import BOGIES, pattern_vectors
+from monorail_exu.diagnosis.locate import Nuisance
+from monorail_exu.diagnosis.records import Record
+from monorail_exu.diagnosis.spectra import measured_psd
+from monorail_exu.simulation.run import simulate_run
 
 log = logging.getLogger(__name__)
 

@@ -31,15 +31,15 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..case import Case, load_case
-from ..errors import CaseError, MeasurementError
-from ..measurement import Measurement, read_measurement
-from ..vehicle import load_vehicle
-from .bank import ModelBank
-from .characterise import Characterisation, characterise
-from .hypotheses import EFFECTS, FITTERS, Context, Fit, baseline_circumference
-from .locate import Peak, base_model, candidate_exclusions, find_peaks, fit_nuisance
-from .records import Record, build_records, check_lengths
+from monorail_exu.config.case import Case, load_case
+from monorail_exu.config.vehicle import load_vehicle
+from monorail_exu.diagnosis.bank import ModelBank
+from monorail_exu.diagnosis.characterise import Characterisation, characterise
+from monorail_exu.diagnosis.hypotheses import EFFECTS, FITTERS, Context, Fit, baseline_circumference
+from monorail_exu.diagnosis.locate import Peak, base_model, candidate_exclusions, find_peaks, fit_nuisance
+from monorail_exu.diagnosis.records import Record, build_records, check_lengths
+from monorail_exu.errors import CaseError, MeasurementError
+from monorail_exu.files.measurement import Measurement, read_measurement
 
 log = logging.getLogger(__name__)
 
@@ -331,7 +331,7 @@ def diagnose(measurement, baseline=None, *, effects=EFFECTS, confirm: bool = Tru
     Parameters
     ----------
     measurement : Measurement, str or Path
-        A data set (:func:`monorail_exu.measurement.read_measurement`) or its folder.
+        A data set (:func:`monorail_exu.files.measurement.read_measurement`) or its folder.
     baseline : Case, str, Path or None
         The baseline model: default the manifest's vehicle (``chongqing-l2`` when it
         names none) over the modified FRA class-6 track (wavelengths 0.5-10 m) at the
@@ -430,7 +430,7 @@ def diagnose(measurement, baseline=None, *, effects=EFFECTS, confirm: bool = Tru
     if confirm and verdict.effect != "none":
         t0 = time.perf_counter()
         try:
-            from .confirm import confirm_in_time_domain
+            from monorail_exu.diagnosis.confirm import confirm_in_time_domain
 
             diagnosis.confirmation = confirm_in_time_domain(diagnosis)
         except Exception as exc:   # the check is informative: never lose the diagnosis to it

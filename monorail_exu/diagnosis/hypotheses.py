@@ -38,20 +38,27 @@ from __future__ import annotations
 
 import logging
 import math
+from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import Callable
 
 import numpy as np
 from scipy import optimize
 
-from .bank import ModelBank
-from .gap import channel_mean_square_db, gap_db
-from .lines import (BOGIES, LINE_F_MAX_HZ, bogie_circumference, span_basis, wheel_basis, wheel_line_psd,
-                    wheel_line_responses)
-from .spectra import line_kernel
-from .locate import Nuisance, base_model, fit_track_scale
-from .records import Record
-from .transient import matched_filter, transient_psd
+from monorail_exu.diagnosis.bank import ModelBank
+from monorail_exu.diagnosis.gap import channel_mean_square_db, gap_db
+from monorail_exu.diagnosis.lines import (
+    BOGIES,
+    LINE_F_MAX_HZ,
+    bogie_circumference,
+    span_basis,
+    wheel_basis,
+    wheel_line_psd,
+    wheel_line_responses,
+)
+from monorail_exu.diagnosis.locate import Nuisance, base_model, fit_track_scale
+from monorail_exu.diagnosis.records import Record
+from monorail_exu.diagnosis.spectra import line_kernel
+from monorail_exu.diagnosis.transient import matched_filter, transient_psd
 
 log = logging.getLogger(__name__)
 
@@ -517,7 +524,7 @@ def _variant_objective(ctx: Context, changes) -> tuple[float, Nuisance]:
 
 def fit_flexible_mode(ctx: Context) -> Fit:
     """Bending frequency, damping ratio and modal mass, track scale refitted."""
-    from ..bending import modal_mass as default_modal_mass
+    from monorail_exu.model.bending import modal_mass as default_modal_mass
 
     v = ctx.bank.base_case.vehicle
     m0 = v.car_body.bending.modal_mass or default_modal_mass(v.car_body.mass, v.car_body.length)

@@ -19,7 +19,7 @@ the two bogies' lines coincide) serves the fast scan over circumferences, the co
 sum the final fit.
 
 Beam span L with sag amplitude A: the periodic profile of
-:func:`monorail_exu.beam.span_sag` under every driving tyre, tyre i meeting it a_i / v
+:func:`monorail_exu.inputs.beam.span_sag` under every driving tyre, tyre i meeting it a_i / v
 earlier than the car centre; harmonic k is a line at ``k v / L`` of amplitude
 ``A |c_k| |sum_i H_ci exp(i omega a_i / v)|`` with c_k the Fourier coefficients of the
 sag shape (peak amplitude per mm of sag).
@@ -28,10 +28,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..beam import span_sag
-from .bank import ModelBank, interpolate_table
-from .records import Record
-from .spectra import BAND_HZ, KERNEL_HALF_WIDTH_HZ, line_kernel
+from monorail_exu.diagnosis.bank import ModelBank, interpolate_table
+from monorail_exu.diagnosis.records import Record
+from monorail_exu.diagnosis.spectra import BAND_HZ, KERNEL_HALF_WIDTH_HZ, line_kernel
+from monorail_exu.inputs.beam import span_sag
 
 PATTERNS = ("bounce", "pitch", "roll", "warp")
 BOGIES = ("front", "rear")

@@ -20,10 +20,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..analysis.spectra import dominant_peak
-from .bank import ModelBank
-from .gap import excess_threshold_db, log_ratio_db, median_log_bias, median_ratio
-from .records import Record
+from monorail_exu.analysis.spectra import dominant_peak
+from monorail_exu.diagnosis.bank import ModelBank
+from monorail_exu.diagnosis.gap import excess_threshold_db, log_ratio_db, median_log_bias, median_ratio
+from monorail_exu.diagnosis.records import Record
 
 log = logging.getLogger(__name__)
 

@@ -14,10 +14,10 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..errors import MeasurementError
-from ..measurement import Measurement
-from ..response import Response
-from .spectra import SEGMENT_S, WelchGrid, measured_psd, welch_grid
+from monorail_exu.diagnosis.spectra import SEGMENT_S, WelchGrid, measured_psd, welch_grid
+from monorail_exu.errors import MeasurementError
+from monorail_exu.files.measurement import Measurement
+from monorail_exu.response import Response
 
 log = logging.getLogger(__name__)
 

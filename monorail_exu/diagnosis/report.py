@@ -1,7 +1,7 @@
 """Writing a diagnosis: ``diagnosis.json``, ``spectra/`` and a Markdown report with figures.
 
 Everything is written into a staging folder that replaces the target only when complete
-(:func:`monorail_exu.results.staged_folder`), so a failed or interrupted diagnosis
+(:func:`monorail_exu.files.results.staged_folder`), so a failed or interrupted diagnosis
 leaves nothing half-written.
 
 Figures (PNG, matplotlib without pyplot state):
@@ -24,11 +24,11 @@ from pathlib import Path
 import numpy as np
 from matplotlib.figure import Figure
 
-from ..analysis.sperling import sperling_index
-from ..results import staged_folder
-from .characterise import band_energy
-from .gap import log_ratio_db
-from .records import Record
+from monorail_exu.analysis.sperling import sperling_index
+from monorail_exu.diagnosis.characterise import band_energy
+from monorail_exu.diagnosis.gap import log_ratio_db
+from monorail_exu.diagnosis.records import Record
+from monorail_exu.files.results import staged_folder
 
 log = logging.getLogger(__name__)
 
@@ -108,10 +108,10 @@ def expected_sperling(frequency_hz: np.ndarray, psd: np.ndarray, fs: float, dire
 
     The power of every 5 s line ``f_k = k / 5 Hz`` (0.5 Hz to min(40, fs/2)) is the PSD
     integrated over its bin, its amplitude taken as Rayleigh distributed
-    (:func:`monorail_exu.frequency.sperling_expectation`); a deterministic line is thereby
+    (:func:`monorail_exu.linear.path.sperling_expectation`); a deterministic line is thereby
     counted as random, which raises W by at most ``Gamma(5/2)^0.1 - 1 = 2.9 %``.
     """
-    from ..frequency import sperling_expectation
+    from monorail_exu.linear.path import sperling_expectation
 
     T = SPERLING_SEGMENT_S
     f_hi = min(SPERLING_BAND_HZ[1], fs / 2)
@@ -176,8 +176,8 @@ def _mode_lines(diagnosis) -> list[tuple[str, float]]:
     """Constant candidate lines: the baseline's vertical modes and a fitted bending mode."""
     out = []
     try:
-        from ..linear import linearize, modes
-        from ..modes import static_model
+        from monorail_exu.linear.modes import static_model
+        from monorail_exu.model.linearize import linearize, modes
 
         speeds = [r.speed_kmh for r in diagnosis.runs]
         mid = float(np.median(speeds))
@@ -436,12 +436,12 @@ def write_report(diagnosis, folder: Path) -> Path:
 
 
 def _none_gap() -> float:
-    from .diagnose import NONE_GAP_DB
+    from monorail_exu.diagnosis.diagnose import NONE_GAP_DB
 
     return NONE_GAP_DB
 
 
 def _none_ratio() -> float:
-    from .diagnose import NONE_RATIO
+    from monorail_exu.diagnosis.diagnose import NONE_RATIO
 
     return NONE_RATIO

@@ -15,10 +15,10 @@ same estimator. Three kinds of content enter a model spectrum:
 ``K(delta) = |W(delta)|^2 / (fs sum w_n^2)`` with ``W`` the DTFT of the periodic Hann
 window of ``nperseg`` samples; it integrates to 1 over frequency.
 
-The linear model is :func:`monorail_exu.linear.linearize` of
-:func:`monorail_exu.modes.static_model` with the surface-input matrices of
-:func:`monorail_exu.linear.input_matrices` and the sensor rows of
-:func:`monorail_exu.linear.sensor_matrix`.
+The linear model is :func:`monorail_exu.model.linearize.linearize` of
+:func:`monorail_exu.linear.modes.static_model` with the surface-input matrices of
+:func:`monorail_exu.model.linearize.input_matrices` and the sensor rows of
+:func:`monorail_exu.model.linearize.sensor_matrix`.
 """
 from __future__ import annotations
 
@@ -28,11 +28,11 @@ from dataclasses import dataclass, field
 import numpy as np
 import scipy.linalg
 
-from ..analysis.spectra import welch_psd, welch_segment_count
-from ..case import Case
-from ..frequency import temporal_track_psd, track_profiles
-from ..linear import channel_matrix, input_matrices, linearize
-from ..modes import static_model
+from monorail_exu.analysis.spectra import welch_psd, welch_segment_count
+from monorail_exu.config.case import Case
+from monorail_exu.linear.modes import static_model
+from monorail_exu.linear.path import temporal_track_psd, track_profiles
+from monorail_exu.model.linearize import channel_matrix, input_matrices, linearize
 
 log = logging.getLogger(__name__)
 

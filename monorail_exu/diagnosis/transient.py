@@ -1,6 +1,6 @@
 """A local track defect as a transient: its response, its Welch PSD, its matched filter.
 
-A raised-cosine dip (:func:`monorail_exu.beam.local_dip`) of depth d and length l at
+A raised-cosine dip (:func:`monorail_exu.inputs.beam.local_dip`) of depth d and length l at
 track position p passes under every driving tyre; tyre i at longitudinal position a_i
 meets it a_i / v before the car centre, which passes p at ``t_c = (p - x_0) / v`` (x_0
 the track position of the car centre at the record's first sample). The linear
@@ -24,10 +24,10 @@ from __future__ import annotations
 import numpy as np
 from scipy import signal
 
-from ..beam import local_dip
-from .bank import ModelBank, interpolate_table
-from .records import Record
-from .spectra import BAND_HZ
+from monorail_exu.diagnosis.bank import ModelBank, interpolate_table
+from monorail_exu.diagnosis.records import Record
+from monorail_exu.diagnosis.spectra import BAND_HZ
+from monorail_exu.inputs.beam import local_dip
 
 #: Padding on either side of the record for the response to decay, s.
 PAD_S = 8.0

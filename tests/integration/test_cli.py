@@ -4,8 +4,8 @@ import json
 import pytest
 import yaml
 
-from monorail_exu.cli import main
-from monorail_exu.measurement import read_measurement
+from monorail_exu.cli.main import main
+from monorail_exu.files.measurement import read_measurement
 from tests.conftest import CASES
 
 SMOKE = ["--set", "run.duration_s=10", "--set", "run.run_in_s=1", "--quiet"]

@@ -1,6 +1,6 @@
 """Diagnosis of synthetic field tests: every effect of the catalogue, from the data set alone.
 
-Each data set comes from :func:`monorail_exu.synth.synthesize` (its own track seed and
+Each data set comes from :func:`monorail_exu.diagnosis.synth.synthesize` (its own track seed and
 track scale, +-3 % parameter scatter, white sensor noise) and is simulated and
 diagnosed once per module. Tolerances (never to be widened; report the figures
 instead): eccentricity +-35 %, polygon amplitude +-40 %, frequency +-5 %, span +-10 %,
@@ -18,14 +18,14 @@ import numpy as np
 import pytest
 import yaml
 
-from monorail_exu.case import Case
+from monorail_exu.config.case import Case
 from monorail_exu.diagnosis import Diagnosis, diagnose, write_diagnosis
 from monorail_exu.diagnosis.gap import gap_db
 from monorail_exu.diagnosis.spectra import measured_psd, welch_grid
+from monorail_exu.diagnosis.synth import synthesize
 from monorail_exu.errors import MeasurementError
-from monorail_exu.measurement import read_measurement, write_measurement
+from monorail_exu.files.measurement import read_measurement, write_measurement
 from monorail_exu.response import Response
-from monorail_exu.synth import synthesize
 
 DURATION_S = 25.0
 
@@ -249,7 +249,7 @@ def test_written_spectra_recompute_the_metric(store, tmp_path):
 # --------------------------------------------------------------------------------------
 def _main(argv: list[str]) -> int:
     """``monorail-exu`` itself."""
-    from monorail_exu.cli import main
+    from monorail_exu.cli.main import main
 
     return main(argv)
 

@@ -1,4 +1,4 @@
-"""The linear frequency-domain path (monorail_exu.frequency) against the analytic
+"""The linear frequency-domain path (monorail_exu.linear.path) against the analytic
 one-bogie rig, a Monte-Carlo Sperling estimate and the time-domain simulation."""
 from pathlib import Path
 
@@ -6,12 +6,12 @@ import numpy as np
 import pytest
 from scipy.integrate import quad
 
-from monorail_exu import frequency as F
 from monorail_exu.analysis.lines import line_amplitude
 from monorail_exu.analysis.sperling import sperling_index
-from monorail_exu.case import load_case
-from monorail_exu.metrics import flat_metrics
-from monorail_exu.run import simulate_run, track_surfaces_for
+from monorail_exu.config.case import load_case
+from monorail_exu.linear import path as F
+from monorail_exu.simulation.metrics import flat_metrics
+from monorail_exu.simulation.run import simulate_run, track_surfaces_for
 
 CASES = Path(__file__).resolve().parents[2] / "cases"
 SPEEDS = (40.0, 50.0, 60.0, 70.0)

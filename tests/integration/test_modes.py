@@ -4,9 +4,9 @@ import json
 import numpy as np
 import pytest
 
-from monorail_exu.case import load_case
-from monorail_exu.cli import main
-from monorail_exu.modes import case_linear_model, case_modes
+from monorail_exu.cli.main import main
+from monorail_exu.config.case import load_case
+from monorail_exu.linear.modes import case_linear_model, case_modes
 from tests.conftest import CASES
 
 

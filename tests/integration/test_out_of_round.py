@@ -4,8 +4,8 @@ import pytest
 
 from monorail_exu.analysis.lines import line_amplitude
 from monorail_exu.analysis.spectra import amplitude_spectrum, dominant_peak
-from monorail_exu.case import load_case
-from monorail_exu.run import simulate_run
+from monorail_exu.config.case import load_case
+from monorail_exu.simulation.run import simulate_run
 from tests.conftest import CASES, short
 
 SPEEDS = (40.0, 50.0, 60.0, 70.0)
@@ -57,8 +57,9 @@ def test_six_mm_keeps_contact_but_unloads_the_tyres(runs):
 
 
 def test_larger_eccentricity_lift_off_is_reported(tmp_path):
-    from monorail_exu.cli import main
     import json
+
+    from monorail_exu.cli.main import main
 
     case = CASES / "chongqing_oor.yaml"
     out = tmp_path / "big"

@@ -4,9 +4,9 @@ import csv
 import pytest
 import yaml
 
-from monorail_exu.cli import main
-from monorail_exu.measurement import read_measurement
-from monorail_exu.reproduce import OOR_CASE
+from monorail_exu.cli.main import main
+from monorail_exu.files.measurement import read_measurement
+from monorail_exu.paper.reproduce import OOR_CASE
 from tests.conftest import CASES
 
 FIGURES = [f"fig{n:02d}.png" for n in (2, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14)]

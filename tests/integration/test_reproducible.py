@@ -1,8 +1,8 @@
 """Same seed, same run, bit for bit; another seed, another track."""
 import numpy as np
 
-from monorail_exu.case import load_case
-from monorail_exu.run import simulate_run
+from monorail_exu.config.case import load_case
+from monorail_exu.simulation.run import simulate_run
 from tests.conftest import CASES, short
 
 

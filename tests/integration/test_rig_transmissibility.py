@@ -4,8 +4,8 @@ import numpy as np
 import pytest
 
 from monorail_exu.analysis.lines import line_amplitude
-from monorail_exu.case import load_case
-from monorail_exu.run import simulate_run
+from monorail_exu.config.case import load_case
+from monorail_exu.simulation.run import simulate_run
 from tests.conftest import CASES
 
 

@@ -1,13 +1,12 @@
 """The model starts in static equilibrium under the reference vehicle's loads."""
+import exudyn as exu
 import numpy as np
 import pytest
 
-import exudyn as exu
-
-from monorail_exu.case import load_case
-from monorail_exu.modes import static_model
-from monorail_exu.run import simulate_run
-from monorail_exu.solve import SolverSettings, simulation_settings
+from monorail_exu.config.case import load_case
+from monorail_exu.linear.modes import static_model
+from monorail_exu.model.solver import SolverSettings, simulation_settings
+from monorail_exu.simulation.run import simulate_run
 from tests.conftest import CASES, short
 
 

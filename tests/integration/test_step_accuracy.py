@@ -5,8 +5,8 @@ import numpy as np
 import pytest
 
 from monorail_exu.analysis.spectra import amplitude_spectrum
-from monorail_exu.case import load_case
-from monorail_exu.run import simulate_run
+from monorail_exu.config.case import load_case
+from monorail_exu.simulation.run import simulate_run
 from tests.conftest import CASES, short
 
 

@@ -15,9 +15,9 @@ from pathlib import Path
 
 import pytest
 
-import monorail_exu.study as study_mod
+import monorail_exu.studies.study as study_mod
 from monorail_exu.errors import CaseError, SolverError
-from monorail_exu.study import TIMING_KEYS, Study, load_study, run_study
+from monorail_exu.studies.study import TIMING_KEYS, Study, load_study, run_study
 
 ROOT = Path(__file__).resolve().parents[2]
 BASE = ROOT / "cases" / "chongqing_oor.yaml"
@@ -208,7 +208,7 @@ def test_bad_study_key_is_a_case_error(tmp_path):
         load_study(path)
 
     # the command line reports it as one line, exit status 2
-    from monorail_exu.cli import main
+    from monorail_exu.cli.main import main
 
     assert main(["validate", str(path)]) == 2
 

@@ -10,11 +10,17 @@ import pytest
 import yaml
 from scipy.signal import welch
 
+from monorail_exu.diagnosis.synth import (
+    DESCRIPTION,
+    SCATTER_KEYS,
+    _wheel_layout,
+    add_synth_parser,
+    base_case_dict,
+    synthesize,
+)
 from monorail_exu.errors import CaseError
-from monorail_exu.measurement import read_measurement
-from monorail_exu.synth import (DESCRIPTION, SCATTER_KEYS, _wheel_layout, add_synth_parser, base_case_dict,
-                                synthesize)
-from monorail_exu.wheels import in_phase_equivalent, resolve_harmonics
+from monorail_exu.files.measurement import read_measurement
+from monorail_exu.inputs.wheels import in_phase_equivalent, resolve_harmonics
 
 DRIVING = [f"driving_{b}_{a}_{s}" for b in ("front", "rear") for a in (1, 2) for s in ("left", "right")]
 CARBODY = [f"carbody_{p}_{a}" for p in ("front", "rear", "centre") for a in "xyz"]
@@ -106,7 +112,7 @@ def test_effects_are_in_the_case(made):
 
 
 def test_scatter_recorded_and_the_mismatched_key_gets_its_factor_only(made):
-    from monorail_exu.vehicle import load_vehicle
+    from monorail_exu.config.vehicle import load_vehicle
 
     nominal = load_vehicle("chongqing-l2")
     for effect, result in made.items():
@@ -266,7 +272,7 @@ def test_other_seed_other_track_without_any_other_nuisance():
 
 
 def test_cli_main_runs_synth(tmp_path):
-    from monorail_exu.cli import main
+    from monorail_exu.cli.main import main
 
     assert main(["synth", "--effect", "wheel_polygon", "--order", "1", "--out", str(tmp_path / "x")]) == 2
     assert not (tmp_path / "x").exists()

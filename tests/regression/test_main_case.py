@@ -11,9 +11,9 @@ from pathlib import Path
 
 import pytest
 
-from monorail_exu.case import load_case
-from monorail_exu.metrics import flat_metrics
-from monorail_exu.run import simulate_run
+from monorail_exu.config.case import load_case
+from monorail_exu.simulation.metrics import flat_metrics
+from monorail_exu.simulation.run import simulate_run
 
 HERE = Path(__file__).parent
 STORED = HERE / "main_case_60kmh.json"

@@ -4,9 +4,9 @@ from pathlib import Path
 import pytest
 import yaml
 
-from monorail_exu.case import load_case, parse_set
+from monorail_exu.config.case import load_case, parse_set
+from monorail_exu.config.vehicle import known_vehicles, load_vehicle
 from monorail_exu.errors import CaseError
-from monorail_exu.vehicle import known_vehicles, load_vehicle
 from tests.conftest import CASES, ROOT
 
 REFERENCE = {

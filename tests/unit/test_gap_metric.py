@@ -7,9 +7,17 @@ import numpy as np
 import pytest
 from scipy import signal
 
-from monorail_exu.diagnosis.gap import (DB2, channel_gap_db, combine_rms, deficit_threshold_db,
-                                        excess_threshold_db, gap_db, log_ratio_db, record_gaps_db)
-from monorail_exu.diagnosis.spectra import (hann_kernel, line_kernel, quadrature, smear_matrix, welch_grid)
+from monorail_exu.diagnosis.gap import (
+    DB2,
+    channel_gap_db,
+    combine_rms,
+    deficit_threshold_db,
+    excess_threshold_db,
+    gap_db,
+    log_ratio_db,
+    record_gaps_db,
+)
+from monorail_exu.diagnosis.spectra import hann_kernel, line_kernel, quadrature, smear_matrix, welch_grid
 
 
 def by_hand(measured, model, K) -> float:

@@ -9,9 +9,9 @@ import numpy as np
 import pytest
 import yaml
 
-from monorail_exu import measurement as mm
 from monorail_exu.errors import MeasurementError
-from monorail_exu.measurement import (
+from monorail_exu.files import measurement as mm
+from monorail_exu.files.measurement import (
     MEASUREMENT_FORMAT,
     Measurement,
     read_measurement,
@@ -159,7 +159,7 @@ def test_unknown_columns_warned_and_ignored(tmp_path, caplog):
     cols["temperature_c"] = np.full(t.size, "21.5", dtype=object)
     cols["gps_fix"] = np.full(t.size, "ok", dtype=object)  # text in an ignored column is fine
     _make(tmp_path, csv=_csv_text(t, cols))
-    with caplog.at_level(logging.WARNING, logger="monorail_exu.measurement"):
+    with caplog.at_level(logging.WARNING, logger="monorail_exu.files.measurement"):
         with pytest.warns(UserWarning) as record:
             m = read_measurement(tmp_path)
     msgs = [str(w.message) for w in record]

@@ -1,4 +1,4 @@
-"""Known-answer tests of monorail_exu.track (FRA spectra, profiles, beam surfaces)."""
+"""Known-answer tests of monorail_exu.inputs.track (FRA spectra, profiles, beam surfaces)."""
 from __future__ import annotations
 
 import math
@@ -8,7 +8,7 @@ import pytest
 from scipy.signal import welch
 
 from monorail_exu.errors import CaseError
-from monorail_exu.track import (
+from monorail_exu.inputs.track import (
     FRA_CLASSES,
     SURFACES,
     Profile,

@@ -2,9 +2,9 @@
 import numpy as np
 import pytest
 
-from monorail_exu.layout import bogie_cogs, tyre_layout
-from monorail_exu.tyres import RollingTyreSet
-from monorail_exu.vehicle import load_vehicle
+from monorail_exu.config.vehicle import load_vehicle
+from monorail_exu.model.layout import bogie_cogs, tyre_layout
+from monorail_exu.model.tyres import RollingTyreSet
 
 V = 60 / 3.6
 

@@ -8,8 +8,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from .tyres import TyreSpec
-from .vehicle import Vehicle
+from monorail_exu.config.vehicle import Vehicle
+from monorail_exu.model.tyres import TyreSpec
 
 BOGIES = ("front", "rear")
 SIDES = (("left", 1.0), ("right", -1.0))

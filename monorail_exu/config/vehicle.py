@@ -16,8 +16,8 @@ from typing import Annotated, Literal
 
 from pydantic import Field, field_validator, model_validator
 
-from .errors import CaseError
-from .schema import Strict, get_dotted, read_yaml, set_dotted, validate_model
+from monorail_exu.config.schema import Strict, get_dotted, read_yaml, set_dotted, validate_model
+from monorail_exu.errors import CaseError
 
 Positive = Annotated[float, Field(gt=0)]
 NonNegative = Annotated[float, Field(ge=0)]

@@ -2,24 +2,24 @@
 and the wheel out-of-round lines.
 
 One linearization about static equilibrium per (case, speed),
-``M q'' + C q' + K q = B u + Bd u'`` (:func:`monorail_exu.linear.linearize`,
-:func:`monorail_exu.linear.input_matrices`), is decomposed once into the complex
+``M q'' + C q' + K q = B u + Bd u'`` (:func:`monorail_exu.model.linearize.linearize`,
+:func:`monorail_exu.model.linearize.input_matrices`), is decomposed once into the complex
 modes of its first-order form; every frequency after that costs a few small
 matrix products. From it:
 
 * the acceleration PSD of every sensor channel under the track irregularities
-  (FRA spectra of :mod:`monorail_exu.track`, band-limited and scaled like the
-  time-domain profiles of :func:`monorail_exu.run.track_surfaces_for`);
+  (FRA spectra of :mod:`monorail_exu.inputs.track`, band-limited and scaled like the
+  time-domain profiles of :func:`monorail_exu.simulation.run.track_surfaces_for`);
 * the complex amplitude of every deterministic line (wheel out-of-round
   harmonics, test-rig shaker sines);
-* the metrics of :func:`monorail_exu.metrics.flat_metrics` (RMS, line amplitude
+* the metrics of :func:`monorail_exu.simulation.metrics.flat_metrics` (RMS, line amplitude
   at v / C, expected GB 5599 Sperling index) without a time integration:
   :func:`linear_run_metrics`.
 
 Conventions. Complex amplitudes use ``x(t) = Re(X exp(i omega t))``; a sensor's
 acceleration per unit input is ``H = -omega^2 R (-omega^2 M + i omega C + K)^-1
 (B + i omega Bd)`` with ``R`` its displacement row
-(:func:`monorail_exu.linear.sensor_matrix`). PSDs are one-sided, ``variance =
+(:func:`monorail_exu.model.linearize.sensor_matrix`). PSDs are one-sided, ``variance =
 integral of S df``.
 
 Sources. Random response of a linear system ``S_y = |H|^2 S_u`` and the
@@ -43,13 +43,13 @@ import numpy as np
 import scipy.linalg
 from scipy.special import gammaln, hyp1f1
 
-from .analysis.sperling import SPERLING_CONSTANT_CM, sperling_weighting
-from .case import Case
-from .linear import channel_matrix, input_matrices, linearize
-from .metrics import STUDY_CHANNELS, oor_frequency_hz
-from .modes import static_model
-from .track import fra_psd
-from .wheels import resolve_harmonics, tyre_group
+from monorail_exu.analysis.sperling import SPERLING_CONSTANT_CM, sperling_weighting
+from monorail_exu.config.case import Case
+from monorail_exu.inputs.track import fra_psd
+from monorail_exu.inputs.wheels import resolve_harmonics, tyre_group
+from monorail_exu.linear.modes import static_model
+from monorail_exu.model.linearize import channel_matrix, input_matrices, linearize
+from monorail_exu.simulation.metrics import STUDY_CHANNELS, oor_frequency_hz
 
 __all__ = [
     "LinearResponse",
@@ -267,7 +267,7 @@ class _LinearSystem:
 def track_profiles(case: Case, surfaces: list[str]) -> list[TrackProfile]:
     """Independent irregularity profiles of the case's track and their tyre gains.
 
-    Mirrors :func:`monorail_exu.track.build_track_surfaces`: one vertical profile on
+    Mirrors :func:`monorail_exu.inputs.track.build_track_surfaces`: one vertical profile on
     both running surfaces, the cross level as +-c/2, the alignment as +1 on the left and
     -1 on the right guide surfaces (upper and lower), per level a width variation as
     +w/2 on both sides of that level.
@@ -277,7 +277,7 @@ def track_profiles(case: Case, surfaces: list[str]) -> list[TrackProfile]:
         return []
     if tr.profile_csv is not None:
         raise ValueError(f"{case.source}: track.profile_csv: the linear path needs a spectrum; "
-                         "a measured profile is not supported (use monorail_exu.run.simulate_run)")
+                         "a measured profile is not supported (use monorail_exu.simulation.run.simulate_run)")
     s = np.array(surfaces)
     out = []
     if tr.vertical:
@@ -300,7 +300,7 @@ def temporal_track_psd(case: Case, kind: str, speed: float, frequency_hz: np.nda
 
     ``S_t(f) = scale^2 S(Omega) 2 pi / v`` at ``Omega = 2 pi f / v`` for wavelengths
     strictly inside ``track.wavelength_band_m``, zero elsewhere (as the generated
-    profiles of :func:`monorail_exu.track.generate_profile`).
+    profiles of :func:`monorail_exu.inputs.track.generate_profile`).
     """
     tr = case.track
     lam_min, lam_max = tr.wavelength_band_m
@@ -577,7 +577,7 @@ def _study_channels(case: Case) -> list[str]:
 
 
 def linear_run_metrics(case: Case, speed_kmh: float) -> dict:
-    """The metrics of :func:`monorail_exu.metrics.flat_metrics` from the linear model.
+    """The metrics of :func:`monorail_exu.simulation.metrics.flat_metrics` from the linear model.
 
     Parameters
     ----------
@@ -592,7 +592,7 @@ def linear_run_metrics(case: Case, speed_kmh: float) -> dict:
     dict
         Exactly the keys of ``flat_metrics``: ``rolling_circumference_m`` (m),
         ``oor_frequency_hz`` (v / C, Hz), and per channel of
-        :data:`~monorail_exu.metrics.STUDY_CHANNELS` the vehicle has:
+        :data:`~monorail_exu.simulation.metrics.STUDY_CHANNELS` the vehicle has:
 
         * ``<ch>.rms``: ``sqrt(integral of S over 0.5-40 Hz + sum of a^2/2 of the lines
           in that band)``, m/s^2;
@@ -610,7 +610,7 @@ def linear_run_metrics(case: Case, speed_kmh: float) -> dict:
     the track band. Assumes the linear regime (no tyre lift-off). The time-domain mean of
     W over segments (and seeds) estimates E[W]; W of the expected spectrum would be 1-2 %
     higher for a purely random response (``statistic="of_mean"`` of
-    :func:`sperling_expectation`). Checked against :func:`monorail_exu.run.simulate_run`
+    :func:`sperling_expectation`). Checked against :func:`monorail_exu.simulation.run.simulate_run`
     in ``tests/integration/test_frequency.py``.
     """
     channels = _study_channels(case)
@@ -722,9 +722,9 @@ def transfer_function(case: Case, speed_kmh: float, frequency_hz, channel: str, 
     channel : str
         ``<sensor>_<x|y|z>``, e.g. ``carbody_front_z``.
     tyres : str or list of str
-        ``driving`` (default), ``all``, a group of :func:`monorail_exu.wheels.tyre_group`
+        ``driving`` (default), ``all``, a group of :func:`monorail_exu.inputs.wheels.tyre_group`
         (``bogie_front``, ``axle_rear_1``, ...) or tyre names of
-        :func:`monorail_exu.layout.tyre_layout`; the same input ``u(t)`` along each
+        :func:`monorail_exu.model.layout.tyre_layout`; the same input ``u(t)`` along each
         selected tyre's outward normal, no time delay.
 
     Returns

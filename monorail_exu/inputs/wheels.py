@@ -13,7 +13,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .case import WheelsSection
+from monorail_exu.config.case import WheelsSection
 
 AXLE_GROUPS = ("axle_front_1", "axle_front_2", "axle_rear_1", "axle_rear_2")
 

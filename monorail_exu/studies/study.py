@@ -18,7 +18,7 @@ the base value) and/or a full-factorial ``grid``::
       wheels.out_of_round[0].amplitude_mm: [2, 4, 6]
       track.seed: [1, 2]
 
-Dotted keys follow :meth:`monorail_exu.case.Case.with_overrides`: keys under
+Dotted keys follow :meth:`monorail_exu.config.case.Case.with_overrides`: keys under
 ``scale.`` and ``overrides.`` are vehicle parameters (as in the vehicle file), all
 other keys are case keys, where list entries are addressed with an index
 (``wheels.out_of_round[0].amplitude_mm``); a key without an index such as
@@ -61,17 +61,18 @@ import time
 import traceback
 import types
 import typing
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Callable, Literal, Sequence
+from typing import Any, Literal
 
 import yaml
 from pydantic import Field
 
-from . import __version__
-from .case import CASE_FORMAT, Case, CaseModel, load_case
-from .errors import CaseError
-from .schema import Strict, read_yaml, validate_model
+from monorail_exu import __version__
+from monorail_exu.config.case import CASE_FORMAT, Case, CaseModel, load_case
+from monorail_exu.config.schema import Strict, read_yaml, validate_model
+from monorail_exu.errors import CaseError
 
 log = logging.getLogger(__name__)
 
@@ -151,7 +152,7 @@ class Study:
     @classmethod
     def from_cases(cls, name: str, cases: Sequence[Case], *, labels: Sequence[str] | None = None,
                    parameters: Sequence[dict] | None = None, speeds_kmh: Sequence[float] | None = None,
-                   mode: str = "time", base: Case | None = None, description: str = "") -> "Study":
+                   mode: str = "time", base: Case | None = None, description: str = "") -> Study:
         """A study of cases built in Python (e.g. with :meth:`Case.with_overrides`).
 
         Parameters
@@ -202,14 +203,14 @@ class Study:
                    spec={"format": STUDY_FORMAT, "name": name, "description": description, "mode": mode,
                          "speeds_kmh": speeds})
 
-    def subset(self, indices: Sequence[int]) -> "Study":
+    def subset(self, indices: Sequence[int]) -> Study:
         """The same study restricted to some variants (by index in :attr:`variants`)."""
         idx = list(indices)
         return dataclasses.replace(self, variants=[self.variants[i] for i in idx],
                                    cases=[self.cases[i] for i in idx])
 
     # tasks ----------------------------------------------------------------------------
-    def tasks(self) -> list["Task"]:
+    def tasks(self) -> list[Task]:
         """Every (variant, speed) of the study, variants first, with its key."""
         out = []
         for i, (variant, case) in enumerate(zip(self.variants, self.cases)):
@@ -220,7 +221,7 @@ class Study:
                                 task_key(resolved, speed, self.mode, profile_sha256=profile)))
         return out
 
-    def task_args(self, task: "Task") -> tuple:
+    def task_args(self, task: Task) -> tuple:
         """The plain, picklable arguments of :func:`run_task` for one task."""
         case = self.cases[task.variant]
         data = case.to_dict()
@@ -407,7 +408,7 @@ def check_key(key: str, base: Case, where: str) -> None:
     parts = parse_key(key, where)
     head = parts[0]
     if head in ("scale", "overrides") and len(parts) > 1:
-        from .vehicle import vehicle_data
+        from monorail_exu.config.vehicle import vehicle_data
 
         rest = key.partition(".")[2]
         raw, _ = vehicle_data(base.model.vehicle, base.folder, base.source)
@@ -676,11 +677,11 @@ class TaskError(Exception):
 def _compute(case: Case, speed_kmh: float, mode: str) -> dict:
     """Metrics of one case at one speed (see :func:`run_task`)."""
     if mode == "linear":
-        from .frequency import linear_run_metrics
+        from monorail_exu.linear.path import linear_run_metrics
 
         return dict(linear_run_metrics(case, speed_kmh))
-    from .metrics import flat_metrics
-    from .run import simulate_run
+    from monorail_exu.simulation.metrics import flat_metrics
+    from monorail_exu.simulation.run import simulate_run
 
     result = simulate_run(case, speed_kmh)
     metrics = flat_metrics(result.response, result.rolling_circumference_m)
@@ -703,10 +704,10 @@ def run_task(case_data: dict, source: str, folder: str, speed_kmh: float, mode: 
         Folder relative paths of the case are resolved against.
     speed_kmh : float
     mode : {'time', 'linear'}
-        ``time``: :func:`~monorail_exu.run.simulate_run` then
-        :func:`~monorail_exu.metrics.flat_metrics` plus ``solver_wall_s``,
+        ``time``: :func:`~monorail_exu.simulation.run.simulate_run` then
+        :func:`~monorail_exu.simulation.metrics.flat_metrics` plus ``solver_wall_s``,
         ``real_time_factor`` and ``max_liftoff_s`` (longest lift-off of any tyre, s);
-        ``linear``: ``monorail_exu.frequency.linear_run_metrics``. Both add
+        ``linear``: ``monorail_exu.linear.path.linear_run_metrics``. Both add
         ``task_wall_s``.
 
     Returns
@@ -1135,7 +1136,7 @@ def run_study(study: Study, out: str | Path | None = None, workers: int | None =
         Progress bar (tasks done / total, rate, remaining time) on stderr.
     plot_metrics : sequence of str, optional
         Metrics plotted against each one-at-a-time key (default
-        :data:`monorail_exu.study_plots.DEFAULT_METRICS`); empty: no plots.
+        :data:`monorail_exu.studies.plots.DEFAULT_METRICS`); empty: no plots.
 
     Returns
     -------
@@ -1156,8 +1157,8 @@ def run_study(study: Study, out: str | Path | None = None, workers: int | None =
     if study.mode == "linear":
         import importlib.util
 
-        if importlib.util.find_spec("monorail_exu.frequency") is None:
-            raise CaseError(f"{study.source}: mode: 'linear' needs monorail_exu.frequency, "
+        if importlib.util.find_spec("monorail_exu.linear.path") is None:
+            raise CaseError(f"{study.source}: mode: 'linear' needs monorail_exu.linear.path, "
                             f"which is not available in this installation")
     out = Path(out) if out is not None else default_study_out(study)
     _check_study_folder(out, study)
@@ -1269,7 +1270,7 @@ def run_study(study: Study, out: str | Path | None = None, workers: int | None =
                          wall_s=time.perf_counter() - t0)
     result.failed = [{"variant": r["variant"], "speed_kmh": r["speed_kmh"], "task": r["task"],
                       "error": errors[r["task"]]["error"]} for r in all_rows if r["error"]]
-    from .study_plots import DEFAULT_METRICS, write_study_plots
+    from monorail_exu.studies.plots import DEFAULT_METRICS, write_study_plots
 
     metrics_to_plot = list(DEFAULT_METRICS if plot_metrics is None else plot_metrics)
     if metrics_to_plot and study.one_at_a_time_keys:

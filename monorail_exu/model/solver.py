@@ -6,14 +6,13 @@ import time as _time
 from dataclasses import dataclass
 from fractions import Fraction
 
+import exudyn as exu
 import numpy as np
 from scipy.signal import resample_poly
 
-import exudyn as exu
-
-from .errors import SolverError
-from .model import Model
-from .response import Response
+from monorail_exu.errors import SolverError
+from monorail_exu.model.builder import Model
+from monorail_exu.response import Response
 
 log = logging.getLogger(__name__)
 

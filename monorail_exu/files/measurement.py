@@ -29,8 +29,8 @@ from typing import Any
 import numpy as np
 import yaml
 
-from .errors import MeasurementError
-from .response import CHANNEL_PATTERN, Response, is_channel_name
+from monorail_exu.errors import MeasurementError
+from monorail_exu.response import CHANNEL_PATTERN, Response, is_channel_name
 
 __all__ = [
     "MEASUREMENT_FORMAT",

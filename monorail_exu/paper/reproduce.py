@@ -18,16 +18,16 @@ from pathlib import Path
 import numpy as np
 from matplotlib.figure import Figure
 
-from .analysis.lines import line_amplitude
-from .analysis.plots import plot_stft
-from .analysis.spectra import amplitude_spectrum, dominant_peak, stft, wavelength
-from .analysis.sperling import sperling_grade, sperling_index, sperling_weight_function
-from .case import Case
-from .measurement import write_measurement
-from .metrics import oor_frequency_hz
-from .response import Response
-from .results import staged_folder, write_json
-from .run import RunResult, simulate_run, track_surfaces_for
+from monorail_exu.analysis.lines import line_amplitude
+from monorail_exu.analysis.plots import plot_stft
+from monorail_exu.analysis.spectra import amplitude_spectrum, dominant_peak, stft, wavelength
+from monorail_exu.analysis.sperling import sperling_grade, sperling_index, sperling_weight_function
+from monorail_exu.config.case import Case
+from monorail_exu.files.measurement import write_measurement
+from monorail_exu.files.results import staged_folder, write_json
+from monorail_exu.response import Response
+from monorail_exu.simulation.metrics import oor_frequency_hz
+from monorail_exu.simulation.run import RunResult, simulate_run, track_surfaces_for
 
 log = logging.getLogger(__name__)
 
@@ -217,8 +217,8 @@ def liftoff_eccentricity_mm(case: Case, speed_kmh: float) -> float:
     """Eccentricity (mm, in phase on all driving tyres) at which the dynamic normal force of
     the most loaded-off driving tyre reaches its static load, from the linear model (the
     track's contribution neglected)."""
-    from .linear import input_matrices, linearize
-    from .modes import static_model
+    from monorail_exu.linear.modes import static_model
+    from monorail_exu.model.linearize import input_matrices, linearize
 
     model = static_model(case, speed_kmh)
     lin = linearize(model)
@@ -240,7 +240,7 @@ def fig10_sweep(settings: Settings) -> list[dict]:
     """Car-body and bogie amplitude at v / C against eccentricity, per speed."""
     rows = []
     if settings.sweep_mode == "linear":
-        from .frequency import linear_run_metrics
+        from monorail_exu.linear.path import linear_run_metrics
 
         for v in SPEEDS_KMH:
             unit = linear_run_metrics(base_case(settings, {"wheels.out_of_round": [{"tyres": "all", "amplitude_mm": 1.0}]}), v)
@@ -250,7 +250,7 @@ def fig10_sweep(settings: Settings) -> list[dict]:
                              "bogie_front_z_amplitude": e * unit["bogie_front_z.oor_amplitude"],
                              "max_liftoff_s": float("nan"), "mode": "linear"})
         return rows
-    from .study import Study, run_study
+    from monorail_exu.studies.study import Study, run_study
 
     cases, labels, params = [], [], []
     for e in ECCENTRICITIES_MM:
@@ -271,7 +271,7 @@ def fig10_sweep(settings: Settings) -> list[dict]:
 
 def fig14_sweep(settings: Settings) -> list[dict]:
     """Amplitude at v / C with car-body mass, bogie mass, air-spring stiffness scaled."""
-    from .study import Study, run_study
+    from monorail_exu.studies.study import Study, run_study
 
     cases, labels, params = [], [], []
     for key in SCALED_KEYS:
@@ -466,7 +466,7 @@ def fig12_plot(rows: list[dict]) -> Figure:
 def fig13_plot(params: list[dict], case: Case, speed_kmh: float) -> Figure:
     from matplotlib.patches import Rectangle
 
-    from .frequency import transfer_function
+    from monorail_exu.linear.path import transfer_function
 
     fig = Figure(figsize=(11, 4.5), constrained_layout=True)
     ax0, ax1 = fig.subplots(1, 2, gridspec_kw={"width_ratios": [1, 1.6]})
@@ -638,8 +638,8 @@ def reproduce(out: str | Path = "results/paper", quick: bool = False, workers: i
 
 def _diagnose_field_test(rep: Reproduction, folder: Path) -> None:
     """Diagnose the written synthetic field test from its data alone, into ``diagnosis/``."""
-    from .diagnosis import diagnose, write_diagnosis
-    from .measurement import read_measurement
+    from monorail_exu.diagnosis import diagnose, write_diagnosis
+    from monorail_exu.files.measurement import read_measurement
 
     d = diagnose(read_measurement(folder / "field_test"))
     write_diagnosis(d, folder / "diagnosis")
@@ -649,7 +649,7 @@ def _diagnose_field_test(rep: Reproduction, folder: Path) -> None:
 
 
 def _collect_facts(rep: Reproduction, case: Case) -> None:
-    from .modes import case_modes
+    from monorail_exu.linear.modes import case_modes
 
     facts = rep.facts
     facts["mode"] = "quick" if rep.settings.quick else "full"

@@ -7,14 +7,13 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+import exudyn as exu
 import numpy as np
 import scipy.linalg
 
-import exudyn as exu
-
-from .layout import BOGIES
-from .model import Model
-from .solve import SolverSettings, simulation_settings
+from monorail_exu.model.builder import Model
+from monorail_exu.model.layout import BOGIES
+from monorail_exu.model.solver import SolverSettings, simulation_settings
 
 DOF_NAMES = ("surge", "lateral", "bounce", "roll", "pitch", "yaw")
 
@@ -161,7 +160,7 @@ def sensor_matrix(model: Model, sensor: str) -> np.ndarray:
     Small-rotation rigid-body kinematics: u_p = u + theta x r, with r the sensor's
     arm from its body's centre of gravity. Accelerations follow as -omega^2 times it.
     """
-    from .layout import bogie_cogs, carbody_cog, sensor_body
+    from monorail_exu.model.layout import bogie_cogs, carbody_cog, sensor_body
 
     mbs = model.mbs
     n = mbs.systemData.ODE2Size()

@@ -11,7 +11,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .wheels import Harmonic, harmonic_sum
+from monorail_exu.inputs.wheels import Harmonic, harmonic_sum
 
 
 def ramp(t: np.ndarray, duration: float) -> tuple[np.ndarray, np.ndarray]:
@@ -79,7 +79,7 @@ def tabulate_inputs(tyres, speed: float, time: np.ndarray, step: float, surfaces
         tyre, in phase, faded in like the other inputs.
     beam : callable, optional
         x -> (z, slope) of deterministic beam features (span sag, local defects, see
-        :mod:`monorail_exu.beam`) added under every driving tyre.
+        :mod:`monorail_exu.inputs.beam`) added under every driving tyre.
     """
     n = len(tyres)
     u = np.zeros((len(time), n))

@@ -3,8 +3,8 @@ from __future__ import annotations
 
 from matplotlib.figure import Figure
 
-from .analysis.spectra import amplitude_spectrum
-from .response import Response
+from monorail_exu.analysis.spectra import amplitude_spectrum
+from monorail_exu.response import Response
 
 
 def plot_run_spectra(response: Response, fmax_hz: float = 25.0) -> Figure:

@@ -58,11 +58,11 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 import yaml
 
-from .errors import CaseError
-from .response import Response
+from monorail_exu.errors import CaseError
+from monorail_exu.response import Response
 
 if TYPE_CHECKING:  # heavy imports (Exudyn) only when a data set is made
-    from .case import Case
+    from monorail_exu.config.case import Case
 
 log = logging.getLogger(__name__)
 
@@ -141,7 +141,7 @@ class SynthResult:
     measurement_folder: Path | None
     responses: list[Response]
     truth: dict
-    case: "Case"
+    case: Case
 
 
 def base_case_dict() -> dict:
@@ -279,8 +279,8 @@ def _check_vehicle_key(key: str, vehicle_raw: dict) -> None:
 
 def _base_data(base_case) -> tuple[dict, Path | None]:
     """Raw mapping and folder of the base case (a Case, a mapping or a case file)."""
-    from .case import CASE_FORMAT, Case
-    from .schema import read_yaml
+    from monorail_exu.config.case import CASE_FORMAT, Case
+    from monorail_exu.config.schema import read_yaml
 
     if base_case is None:
         return base_case_dict(), None
@@ -482,9 +482,9 @@ def synthesize(effect: str, parameters: dict | None = None, speeds_kmh=(40, 50, 
     SolverError
         If a run does not converge (e.g. a very large runout lifts the tyres off).
     """
-    from .case import Case
-    from .layout import tyre_layout
-    from .vehicle import vehicle_data
+    from monorail_exu.config.case import Case
+    from monorail_exu.config.vehicle import vehicle_data
+    from monorail_exu.model.layout import tyre_layout
 
     p = _effect_parameters(effect, parameters)
 
@@ -597,14 +597,14 @@ def synthesize(effect: str, parameters: dict | None = None, speeds_kmh=(40, 50, 
     case = Case.from_dict(data, "synth", folder)
 
     if out is not None:
-        from .results import check_target
+        from monorail_exu.files.results import check_target
 
         check_target(Path(out), force)
 
     # -- simulate, add sensor noise ---------------------------------------------------
     from tqdm.auto import tqdm
 
-    from .run import TAIL_S, simulate_run
+    from monorail_exu.simulation.run import TAIL_S, simulate_run
 
     responses = []
     runs_truth = []
@@ -638,7 +638,7 @@ def synthesize(effect: str, parameters: dict | None = None, speeds_kmh=(40, 50, 
     # -- truth --------------------------------------------------------------------------
     truth_params: dict[str, Any]
     if effect in ("wheel_oor", "wheel_polygon"):
-        from .wheels import in_phase_equivalent, resolve_harmonics
+        from monorail_exu.inputs.wheels import in_phase_equivalent, resolve_harmonics
 
         harmonics = resolve_harmonics(case.wheels, driving)
         eq = in_phase_equivalent(harmonics, driving, details["order"])
@@ -651,7 +651,7 @@ def synthesize(effect: str, parameters: dict | None = None, speeds_kmh=(40, 50, 
         else:
             truth_params = {"order": p["order"], "amplitude_mm": value, "bogie": p["bogie"]}
     elif effect == "carbody_flexible_mode":
-        from .bending import modal_mass
+        from monorail_exu.model.bending import modal_mass
 
         cb = case.vehicle.car_body
         truth_params = {"frequency_hz": p["frequency_hz"], "damping_ratio": p["damping_ratio"],
@@ -674,8 +674,8 @@ def synthesize(effect: str, parameters: dict | None = None, speeds_kmh=(40, 50, 
 
     folder_out = None
     if out is not None:
-        from .measurement import write_measurement
-        from .results import staged_folder
+        from monorail_exu.files.measurement import write_measurement
+        from monorail_exu.files.results import staged_folder
 
         with staged_folder(Path(out), force) as tmp:
             write_measurement(tmp, responses, vehicle=case.vehicle.name, description=DESCRIPTION)

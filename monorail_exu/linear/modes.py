@@ -3,15 +3,15 @@ from __future__ import annotations
 
 import numpy as np
 
-from .case import Case
-from .excitation import tabulate_inputs
-from .linear import LinearModel, Mode, linearize, modes
-from .model import build_model
+from monorail_exu.config.case import Case
+from monorail_exu.inputs.excitation import tabulate_inputs
+from monorail_exu.model.builder import build_model
+from monorail_exu.model.linearize import LinearModel, Mode, linearize, modes
 
 
 def static_model(case: Case, speed_kmh: float):
     """The case's vehicle built at one speed without excitation (static equilibrium)."""
-    from .run import case_tyres
+    from monorail_exu.simulation.run import case_tyres
 
     step = case.solver.step_s
     time = np.arange(3) * step

@@ -3,10 +3,10 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from .case import CASE_FORMAT, load_case
-from .errors import CaseError
-from .schema import read_yaml, validate_model
-from .vehicle import Vehicle
+from monorail_exu.config.case import CASE_FORMAT, load_case
+from monorail_exu.config.schema import read_yaml, validate_model
+from monorail_exu.config.vehicle import Vehicle
+from monorail_exu.errors import CaseError
 
 
 def validate_file(path: str | Path) -> str:
@@ -24,12 +24,12 @@ def validate_file(path: str | Path) -> str:
     """
     path = Path(path)
     if path.suffix.lower() == ".csv":
-        from .track import read_profile_csv
+        from monorail_exu.inputs.track import read_profile_csv
 
         read_profile_csv(path)
         return "track profile (position_m, elevation_m)"
     if path.is_dir():
-        from .measurement import read_measurement
+        from monorail_exu.files.measurement import read_measurement
 
         read_measurement(path)
         return "measured data set (monorail-measurement/1)"
@@ -39,12 +39,12 @@ def validate_file(path: str | Path) -> str:
         load_case(path)
         return f"case ({CASE_FORMAT})"
     if fmt == "monorail-measurement/1":
-        from .measurement import read_measurement
+        from monorail_exu.files.measurement import read_measurement
 
         read_measurement(path.parent)
         return "measured data set (monorail-measurement/1)"
     if fmt == "monorail-study/1":
-        from .study import load_study
+        from monorail_exu.studies.study import load_study
 
         load_study(path)
         return "study (monorail-study/1)"

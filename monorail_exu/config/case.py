@@ -9,14 +9,14 @@ from __future__ import annotations
 
 import copy
 from pathlib import Path
-from typing import Annotated, Any, Literal, Union
+from typing import Annotated, Any, Literal
 
 import yaml
 from pydantic import Field, field_validator
 
-from .errors import CaseError
-from .schema import Strict, read_yaml, set_dotted, validate_model
-from .vehicle import Vehicle, load_vehicle
+from monorail_exu.config.schema import Strict, read_yaml, set_dotted, validate_model
+from monorail_exu.config.vehicle import Vehicle, load_vehicle
+from monorail_exu.errors import CaseError
 
 CASE_FORMAT = "monorail-case/1"
 Positive = Annotated[float, Field(gt=0)]
@@ -73,10 +73,10 @@ class LocalDefect(Strict):
 class WheelDefect(Strict):
     """One harmonic of wheel out-of-round on a group of driving tyres."""
 
-    tyres: Union[str, list[str]] = Field("all", description="all, bogie_front, bogie_rear, axle_<bogie>_<1|2>, or tyre names")
+    tyres: str | list[str] = Field("all", description="all, bogie_front, bogie_rear, axle_<bogie>_<1|2>, or tyre names")
     order: Annotated[int, Field(ge=1)] = Field(1, description="harmonic order n (1 eccentricity, >= 2 polygon)")
     amplitude_mm: NonNegative = Field(description="radius deviation amplitude e_n, mm")
-    phase: Union[Literal["in_phase", "random"], float] = Field("in_phase", description="angular phase at start, rad, or in_phase / random")
+    phase: Literal["in_phase", "random"] | float = Field("in_phase", description="angular phase at start, rad, or in_phase / random")
 
 
 class WheelsSection(Strict):
@@ -138,7 +138,7 @@ class Case:
         self._check_consistency()
 
     @classmethod
-    def from_dict(cls, data: dict, source: str = "<case>", folder: Path | None = None) -> "Case":
+    def from_dict(cls, data: dict, source: str = "<case>", folder: Path | None = None) -> Case:
         return cls(data, source, folder)
 
     # sections ------------------------------------------------------------------------
@@ -181,7 +181,7 @@ class Case:
         if self.track.profile_csv is not None and not self.profile_path.exists():
             problems.append(f"{src}: track.profile_csv: file '{self.track.profile_csv}' not found")
         tyre_names = {"all", "bogie_front", "bogie_rear", "axle_front_1", "axle_front_2", "axle_rear_1", "axle_rear_2"}
-        from .layout import tyre_layout
+        from monorail_exu.model.layout import tyre_layout
         tyre_names |= {t.name for t in tyre_layout(self.vehicle) if t.kind == "driving"}
         for name, value in self.wheels.radius_offset_mm.items():
             if name not in tyre_names or not name.startswith("driving_"):
@@ -207,7 +207,7 @@ class Case:
         return p if p.is_absolute() else self.folder / p
 
     # variants --------------------------------------------------------------------------
-    def with_overrides(self, changes: dict[str, Any]) -> "Case":
+    def with_overrides(self, changes: dict[str, Any]) -> Case:
         """A new case with dotted keys replaced.
 
         ``{"run.speeds_kmh": [60], "scale.car_body.mass": 1.5,

@@ -10,19 +10,19 @@ import json
 import logging
 import sys
 
-from .errors import CaseError, MeasurementError, SolverError
+from monorail_exu.errors import CaseError, MeasurementError, SolverError
 
 log = logging.getLogger("monorail_exu")
 
 
 def _case(args):
-    from .case import load_case, parse_set
+    from monorail_exu.config.case import load_case, parse_set
 
     return load_case(args.case, parse_set(getattr(args, "set", None) or []))
 
 
 def cmd_run(args) -> int:
-    from .run import run_case
+    from monorail_exu.simulation.run import run_case
 
     case = _case(args)
     result = run_case(case, out=args.out, force=args.force, progress=not args.quiet)
@@ -38,7 +38,7 @@ def cmd_run(args) -> int:
 
 
 def cmd_modes(args) -> int:
-    from .modes import case_modes
+    from monorail_exu.linear.modes import case_modes
 
     case = _case(args)
     speed = args.speed if args.speed is not None else case.run.speeds_kmh[0]
@@ -56,7 +56,7 @@ def cmd_modes(args) -> int:
 
 
 def cmd_validate(args) -> int:
-    from .validate import validate_file
+    from monorail_exu.cli.validate import validate_file
 
     kind = validate_file(args.file)
     print(f"{args.file}: valid {kind}")
@@ -64,8 +64,8 @@ def cmd_validate(args) -> int:
 
 
 def cmd_schema(args) -> int:
-    from .case import CaseModel
-    from .vehicle import Vehicle
+    from monorail_exu.config.case import CaseModel
+    from monorail_exu.config.vehicle import Vehicle
 
     models = {"case": CaseModel, "vehicle": Vehicle}
     print(json.dumps(models[args.kind].model_json_schema(by_alias=True), indent=2))
@@ -101,11 +101,10 @@ def build_parser() -> argparse.ArgumentParser:
     sc.add_argument("kind", choices=["case", "vehicle"])
     sc.set_defaults(func=cmd_schema)
 
-    from .reproduce import add_reproduce_parser
-    from .synth import add_synth_parser
-
-    from .diagnosis.cli import add_diagnose_parser
-    from .study import add_study_parser
+    from monorail_exu.cli.diagnose import add_diagnose_parser
+    from monorail_exu.diagnosis.synth import add_synth_parser
+    from monorail_exu.paper.reproduce import add_reproduce_parser
+    from monorail_exu.studies.study import add_study_parser
 
     add_study_parser(sub)
     add_diagnose_parser(sub)

@@ -4,7 +4,7 @@ Bodies: the car body and two bogie frames, rigid with 6 degrees of freedom each
 (Tait-Bryan nodes; the vehicle stays near its reference pose in a frame that moves
 with it at the running speed). Per bogie: two air springs and a traction link
 (Cartesian spring-dampers between the bodies, preloaded to carry the car body) and
-the tyres, all of them in one :class:`~monorail_exu.tyres.RollingTyreSet` element.
+the tyres, all of them in one :class:`~monorail_exu.model.tyres.RollingTyreSet` element.
 
 How the tyres are integrated: their linearization about static equilibrium (radial
 spring and damper, slip damping C/v, steering terms) is a constant stiffness and
@@ -20,20 +20,36 @@ from __future__ import annotations
 import logging
 from dataclasses import dataclass, field
 
-import numpy as np
-
 import exudyn as exu
-from exudyn.itemInterface import (LoadMassProportional, MarkerBodyMass, MarkerBodyPosition,
-                                  NodeGenericODE2, NodeRigidBodyRxyz, ObjectConnectorCartesianSpringDamper,
-                                  ObjectGenericODE2, ObjectGround, ObjectRigidBody, SensorBody, SensorNode,
-                                  SensorObject)
+import numpy as np
+from exudyn.itemInterface import (
+    LoadMassProportional,
+    MarkerBodyMass,
+    MarkerBodyPosition,
+    NodeGenericODE2,
+    NodeRigidBodyRxyz,
+    ObjectConnectorCartesianSpringDamper,
+    ObjectGenericODE2,
+    ObjectGround,
+    ObjectRigidBody,
+    SensorBody,
+    SensorNode,
+    SensorObject,
+)
 
-from .excitation import TyreInputs, ramp
-from .layout import (BOGIES, air_spring_points, bogie_cogs, carbody_cog, sensor_body, traction_link_points,
-                     tyre_layout)
-from .tyres import RollingTyreSet
-from .vehicle import Vehicle
-from .wheels import Harmonic, harmonic_sum
+from monorail_exu.config.vehicle import Vehicle
+from monorail_exu.inputs.excitation import TyreInputs, ramp
+from monorail_exu.inputs.wheels import Harmonic, harmonic_sum
+from monorail_exu.model.layout import (
+    BOGIES,
+    air_spring_points,
+    bogie_cogs,
+    carbody_cog,
+    sensor_body,
+    traction_link_points,
+    tyre_layout,
+)
+from monorail_exu.model.tyres import RollingTyreSet
 
 log = logging.getLogger(__name__)
 
@@ -115,14 +131,14 @@ def build_model(vehicle: Vehicle, speed_kmh: float, inputs: TyreInputs, harmonic
     speed_kmh : float
         Constant running speed, km/h.
     inputs : TyreInputs
-        Tabulated surface inputs (see :func:`~monorail_exu.excitation.tabulate_inputs`).
+        Tabulated surface inputs (see :func:`~monorail_exu.inputs.excitation.tabulate_inputs`).
     harmonics : list of Harmonic
         Wheel out-of-round applied as a radius deviation when ``radius_deviation``
         (method 2; method 1 is already part of ``inputs``).
     ramp_s : float
         Fade-in of the radius deviation, s (the same as the inputs').
     tyre_specs : list of TyreSpec, optional
-        The tyres (default :func:`~monorail_exu.layout.tyre_layout`); pass them to give
+        The tyres (default :func:`~monorail_exu.model.layout.tyre_layout`); pass them to give
         single tyres another radius (a worn tyre).
     """
     speed = speed_kmh / 3.6
@@ -242,7 +258,7 @@ def _add_bending_mode(mbs, vehicle: Vehicle, carbody_node, bogie_nodes) -> dict:
     (on top of the rigid-body spring-dampers). The mode is taken about static
     equilibrium (its static deflection is not modelled).
     """
-    from .bending import modal_mass, mode_shape
+    from monorail_exu.model.bending import modal_mass, mode_shape
 
     cb, a = vehicle.car_body, vehicle.air_spring
     m = cb.bending.modal_mass or modal_mass(cb.mass, cb.length)

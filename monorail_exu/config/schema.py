@@ -13,7 +13,7 @@ from typing import Any
 import yaml
 from pydantic import BaseModel, ConfigDict, ValidationError
 
-from .errors import CaseError
+from monorail_exu.errors import CaseError
 
 
 class Strict(BaseModel):

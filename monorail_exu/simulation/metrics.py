@@ -3,10 +3,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from .analysis.comfort import en12299_mean_comfort, iso2631_weighted_rms
-from .analysis.spectra import amplitude_spectrum, dominant_peak
-from .analysis.sperling import sperling_grade, sperling_index
-from .response import Response
+from monorail_exu.analysis.comfort import en12299_mean_comfort, iso2631_weighted_rms
+from monorail_exu.analysis.spectra import amplitude_spectrum, dominant_peak
+from monorail_exu.analysis.sperling import sperling_grade, sperling_index
+from monorail_exu.response import Response
 
 #: Band in which the dominant frequency of a channel is sought, Hz.
 DOMINANT_BAND_HZ = (0.5, 40.0)
@@ -69,7 +69,7 @@ def flat_metrics(response: Response, rolling_circumference_m: float) -> dict:
     channels ``<channel>.sperling`` (GB 5599, 5 s segments; vertical for z, lateral
     for y). The linear frequency-domain path returns the same keys.
     """
-    from .analysis.lines import line_amplitude
+    from monorail_exu.analysis.lines import line_amplitude
 
     fs = response.sample_rate_hz
     f_oor = oor_frequency_hz(response.speed_kmh, rolling_circumference_m)

@@ -10,21 +10,20 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
-
 from tqdm.auto import tqdm
 
-from .case import Case
-from .beam import beam_features
-from .excitation import tabulate_inputs
-from .layout import tyre_layout
-from .measurement import write_measurement
-from .metrics import run_metrics
-from .model import build_model
-from .response import Response
-from .results import check_target, staged_folder, write_json, write_yaml
-from .solve import SolverSettings, solve, to_response
-from .track import build_track_surfaces, read_profile_csv
-from .wheels import resolve_harmonics
+from monorail_exu.config.case import Case
+from monorail_exu.files.measurement import write_measurement
+from monorail_exu.files.results import check_target, staged_folder, write_json, write_yaml
+from monorail_exu.inputs.beam import beam_features
+from monorail_exu.inputs.excitation import tabulate_inputs
+from monorail_exu.inputs.track import build_track_surfaces, read_profile_csv
+from monorail_exu.inputs.wheels import resolve_harmonics
+from monorail_exu.model.builder import build_model
+from monorail_exu.model.layout import tyre_layout
+from monorail_exu.model.solver import SolverSettings, solve, to_response
+from monorail_exu.response import Response
+from monorail_exu.simulation.metrics import run_metrics
 
 log = logging.getLogger(__name__)
 
@@ -225,7 +224,7 @@ def write_case_results(result: CaseResult, folder: Path) -> None:
             np.savetxt(folder / "forces" / r.name.replace("run_", "forces_"), data, delimiter=",",
                        header=",".join(columns), comments="", fmt="%.9g")
     if case.output.plots:
-        from .reporting import plot_run_spectra
+        from monorail_exu.simulation.run_plots import plot_run_spectra
 
         (folder / "plots").mkdir()
         for r in result.runs:

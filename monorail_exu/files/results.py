@@ -15,7 +15,7 @@ from pathlib import Path
 
 import yaml
 
-from .errors import CaseError
+from monorail_exu.errors import CaseError
 
 
 def check_target(out: Path, force: bool) -> None:

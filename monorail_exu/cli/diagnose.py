@@ -1,6 +1,6 @@
 """The ``diagnose`` command: ``monorail-exu diagnose DATASET [--case BASELINE.yaml] --out DIR [--force]``.
 
-Hook it into :func:`monorail_exu.cli.build_parser` with :func:`add_diagnose_parser`;
+Hook it into :func:`monorail_exu.cli.main.build_parser` with :func:`add_diagnose_parser`;
 :func:`diagnose_command` returns the exit status. Bad input raises
 :class:`~monorail_exu.errors.MeasurementError` or :class:`~monorail_exu.errors.CaseError`
 before anything is written (the main command line prints them as one line, exit 2).
@@ -31,10 +31,10 @@ def add_diagnose_parser(subparsers):
 
 def diagnose_command(args) -> int:
     """Run ``diagnose`` for parsed arguments; print a summary; return 0."""
-    from ..measurement import read_measurement
-    from ..results import check_target
-    from .diagnose import diagnose
-    from .report import write_diagnosis
+    from monorail_exu.diagnosis.diagnose import diagnose
+    from monorail_exu.diagnosis.report import write_diagnosis
+    from monorail_exu.files.measurement import read_measurement
+    from monorail_exu.files.results import check_target
 
     out = Path(args.out)
     check_target(out, args.force)                  # refuse before the work, not after

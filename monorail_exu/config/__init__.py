@@ -1,0 +1,1 @@
+"""What a user writes: the strict YAML reader, dotted keys, the vehicle and case records."""

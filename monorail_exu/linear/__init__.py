@@ -1,0 +1,1 @@
+"""The linear frequency-domain layer: modes, the frequency-response system, the linear path."""

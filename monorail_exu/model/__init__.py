@@ -1,0 +1,1 @@
+"""The vehicle in Exudyn (the only subpackage that imports it): geometry, tyres, builder, solver, linearization."""

@@ -1,0 +1,1 @@
+"""The wheel out-of-round study reproduced: figures, tables and results/paper/."""

@@ -1,0 +1,1 @@
+"""One case run in the time domain: simulate, compute metrics, write the results folder."""

@@ -1,0 +1,1 @@
+"""Parameter studies: study files, variants, the task cache, execution, tables and plots."""
