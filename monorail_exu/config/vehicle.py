@@ -3,7 +3,7 @@
 A vehicle is a named, documented parameter set in a YAML file (SI units; axes x
 forward, y left, z up, the running surface at z = 0, x = 0 at mid-car). The
 default vehicle ``chongqing-l2`` carries the reference data sheet of a Chongqing
-straddle-type monorail car; see ``cases/vehicles/chongqing-l2.yaml``.
+straddle-type monorail car; shipped as ``monorail_exu/data/vehicles/chongqing-l2.yaml``.
 
 Keys the model needs beyond the data sheet have documented defaults here.
 """

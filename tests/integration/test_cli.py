@@ -5,6 +5,7 @@ import pytest
 import yaml
 
 from monorail_exu.cli.main import main
+from monorail_exu.config.vehicle import known_vehicles
 from monorail_exu.files.measurement import read_measurement
 from tests.conftest import CASES
 
@@ -73,7 +74,7 @@ def test_solver_failure_leaves_nothing(tmp_path, capsys, monkeypatch):
 
 def test_validate_dispatches_on_format(tmp_path, capsys):
     assert main(["validate", str(CASES / "chongqing_oor.yaml")]) == 0
-    assert main(["validate", str(CASES / "vehicles" / "chongqing-l2.yaml")]) == 0
+    assert main(["validate", str(known_vehicles()["chongqing-l2"])]) == 0
     profile = tmp_path / "profile.csv"
     profile.write_text("position_m,elevation_m\n0,0\n1,0.001\n2,0.0\n")
     assert main(["validate", str(profile)]) == 0

@@ -35,13 +35,16 @@ def message(path, changes=None) -> str:
 
 
 def test_default_vehicle_is_the_reference_data_sheet():
-    packaged = known_vehicles()["chongqing-l2"].read_text()
-    assert packaged == (ROOT / "cases" / "vehicles" / "chongqing-l2.yaml").read_text()
     v = load_vehicle("chongqing-l2").model_dump()
     for key, value in REFERENCE.items():
         a, b = key.split(".")
         assert v[a][b] == value
     assert load_vehicle().static_tyre_deflection == pytest.approx(0.0296, abs=1e-6)
+
+
+def test_the_reference_vehicle_exists_once():
+    assert not (ROOT / "cases" / "vehicles").exists()
+    assert sorted(known_vehicles()) == ["chongqing-l2"]
 
 
 def test_unknown_vehicle_lists_known_ones(tmp_path):
@@ -50,7 +53,7 @@ def test_unknown_vehicle_lists_known_ones(tmp_path):
 
 
 def test_vehicle_by_path(tmp_path):
-    (tmp_path / "my.yaml").write_text((ROOT / "cases" / "vehicles" / "chongqing-l2.yaml").read_text())
+    (tmp_path / "my.yaml").write_text(known_vehicles()["chongqing-l2"].read_text())
     assert load_case(write_case(tmp_path, vehicle="my.yaml")).vehicle.name == "chongqing-l2"
 
 

@@ -1,0 +1,45 @@
+"""The package's layout rules: Exudyn lives in one subpackage, modules stay small, the API holds."""
+from __future__ import annotations
+
+import ast
+from pathlib import Path
+
+import pytest
+
+PACKAGE = Path(__file__).resolve().parents[2] / "monorail_exu"
+MODULES = sorted(PACKAGE.rglob("*.py"))
+MAX_LINES = 700
+
+
+def imported_roots(path: Path) -> set[str]:
+    """Top-level names of every module that ``path`` imports, at any depth of the file."""
+    roots = set()
+    for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+        if isinstance(node, ast.Import):
+            roots.update(alias.name.split(".")[0] for alias in node.names)
+        elif isinstance(node, ast.ImportFrom) and node.level == 0 and node.module:
+            roots.add(node.module.split(".")[0])
+    return roots
+
+
+def test_the_layout_was_found():
+    assert len(MODULES) > 30
+
+
+def test_exudyn_is_imported_in_the_model_subpackage_only():
+    outside = [str(p.relative_to(PACKAGE)) for p in MODULES
+               if "exudyn" in imported_roots(p) and p.relative_to(PACKAGE).parts[0] != "model"]
+    assert outside == []
+    assert any("exudyn" in imported_roots(p) for p in (PACKAGE / "model").glob("*.py"))
+
+
+@pytest.mark.parametrize("path", MODULES, ids=lambda p: str(p.relative_to(PACKAGE)))
+def test_no_module_is_over_700_lines(path):
+    lines = len(path.read_text(encoding="utf-8").splitlines())
+    assert lines <= MAX_LINES, f"{path.name} has {lines} lines"
+
+
+def test_the_public_api_imports_from_the_top():
+    from monorail_exu import (Case, CaseError, Measurement, MeasurementError, Response, SolverError,  # noqa: F401
+                              SolverSettings, Vehicle, build_model, linearize, load_case, load_vehicle, modes,
+                              read_measurement, run_case, simulate_run, solve, sperling_index, write_measurement)
