@@ -24,7 +24,7 @@ def validate_file(path: str | Path) -> str:
     """
     path = Path(path)
     if path.suffix.lower() == ".csv":
-        from monorail_exu.inputs.track import read_profile_csv
+        from monorail_exu.inputs.profile_csv import read_profile_csv
 
         read_profile_csv(path)
         return "track profile (position_m, elevation_m)"

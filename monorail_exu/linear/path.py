@@ -45,7 +45,7 @@ from scipy.special import gammaln, hyp1f1
 
 from monorail_exu.analysis.sperling import SPERLING_CONSTANT_CM, sperling_weighting
 from monorail_exu.config.case import Case
-from monorail_exu.inputs.track import fra_psd
+from monorail_exu.inputs.fra_spectra import fra_psd
 from monorail_exu.inputs.wheels import resolve_harmonics, tyre_group
 from monorail_exu.linear.modes import static_model
 from monorail_exu.model.linearize import channel_matrix, input_matrices, linearize

@@ -44,7 +44,7 @@ class TyreSpec:
     contact: np.ndarray        # contact point (x, y, z), m
     normal: np.ndarray         # outward surface normal, unit
     slip_axis: np.ndarray      # tyre lateral axis, unit
-    surface: str               # beam surface name (see track.py)
+    surface: str               # beam surface name (see inputs/track_surfaces.py)
     radius: float              # unloaded radius, m
     stiffness: float           # radial, N/m
     damping: float             # radial, N s/m

@@ -17,7 +17,8 @@ from monorail_exu.files.measurement import write_measurement
 from monorail_exu.files.results import check_target, staged_folder, write_json, write_yaml
 from monorail_exu.inputs.beam import beam_features
 from monorail_exu.inputs.excitation import tabulate_inputs
-from monorail_exu.inputs.track import build_track_surfaces, read_profile_csv
+from monorail_exu.inputs.profile_csv import read_profile_csv
+from monorail_exu.inputs.track_surfaces import build_track_surfaces
 from monorail_exu.inputs.wheels import resolve_harmonics
 from monorail_exu.model.builder import build_model
 from monorail_exu.model.layout import tyre_layout

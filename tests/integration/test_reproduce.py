@@ -6,7 +6,7 @@ import yaml
 
 from monorail_exu.cli.main import main
 from monorail_exu.files.measurement import read_measurement
-from monorail_exu.paper.reproduce import OOR_CASE
+from monorail_exu.paper.settings import OOR_CASE
 from tests.conftest import CASES
 
 FIGURES = [f"fig{n:02d}.png" for n in (2, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14)]

@@ -1,4 +1,4 @@
-"""Known-answer tests of monorail_exu.inputs.track (FRA spectra, profiles, beam surfaces)."""
+"""Known-answer tests of the track inputs (FRA spectra, profiles, beam surfaces)."""
 from __future__ import annotations
 
 import math
@@ -8,17 +8,11 @@ import pytest
 from scipy.signal import welch
 
 from monorail_exu.errors import CaseError
-from monorail_exu.inputs.track import (
-    FRA_CLASSES,
-    SURFACES,
-    Profile,
-    TrackSurfaces,
-    band_variance,
-    build_track_surfaces,
-    fra_psd,
-    generate_profile,
-    read_profile_csv,
-)
+from monorail_exu.inputs.fra_spectra import FRA_CLASSES, band_variance, fra_psd
+from monorail_exu.inputs.profile import Profile
+from monorail_exu.inputs.profile_csv import read_profile_csv
+from monorail_exu.inputs.random_profile import generate_profile
+from monorail_exu.inputs.track_surfaces import SURFACES, TrackSurfaces, build_track_surfaces
 
 BAND = (0.5, 10.0)
 OM_LO, OM_HI = 2 * math.pi / BAND[1], 2 * math.pi / BAND[0]
