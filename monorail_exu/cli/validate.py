@@ -5,7 +5,7 @@ from pathlib import Path
 
 from monorail_exu.config.case import CASE_FORMAT, load_case
 from monorail_exu.config.schema import read_yaml, validate_model
-from monorail_exu.config.vehicle import Vehicle
+from monorail_exu.config.vehicle import Vehicle, check_tyre_statics
 from monorail_exu.errors import CaseError
 
 
@@ -49,7 +49,7 @@ def validate_file(path: str | Path) -> str:
         load_study(path)
         return "study (monorail-study/1)"
     if fmt is None and "car_body" in data:
-        validate_model(Vehicle, data, str(path))
+        check_tyre_statics(validate_model(Vehicle, data, str(path)), str(path))
         return "vehicle"
     known = ", ".join([CASE_FORMAT, "monorail-study/1", "monorail-measurement/1"])
     raise CaseError(f"{path}: format: unknown file kind {fmt!r} (expected one of: {known}, or a vehicle file)")

@@ -10,6 +10,8 @@ Keys the model needs beyond the data sheet have documented defaults here.
 from __future__ import annotations
 
 import copy
+import logging
+import math
 from importlib import resources
 from pathlib import Path
 from typing import Annotated, Literal
@@ -25,6 +27,20 @@ Vec3 = tuple[float, float, float]
 PositiveVec3 = tuple[Positive, Positive, Positive]
 
 SENSOR_NAMES = ("carbody_front", "carbody_rear", "carbody_centre", "bogie_front", "bogie_rear")
+
+#: The three tyre kinds: vehicle section -> its radial stiffness key.
+TYRE_STIFFNESS_KEYS = {"driving_tyre": "vertical_stiffness", "guide_tyre": "radial_stiffness",
+                       "stabilizing_tyre": "radial_stiffness"}
+
+#: Largest plausible static deflection of a tyre as a share of its unloaded radius. The
+#: model's tyre is a radial spring acting at one contact point, rolling on R - delta0; its
+#: contact patch is about 2 sqrt(2 R delta0) long, 1.4 R at a quarter of the radius, where
+#: a point contact no longer describes it (and a real tyre's section, about 0.4 R high,
+#: would be more than half compressed). The reference car runs at 5.9 %; a car body of
+#: twice its mass at 9.9 %.
+PLAUSIBLE_DEFLECTION_SHARE = 0.25
+
+log = logging.getLogger(__name__)
 
 
 def _friction(value):
@@ -192,7 +208,7 @@ class Vehicle(Strict):
     @property
     def static_tyre_deflection(self) -> float:
         """Static radial deflection of a driving tyre, m."""
-        return self.driving_tyre_load / self.driving_tyre.vertical_stiffness
+        return self.static_deflection("driving_tyre")
 
     @property
     def rolling_radius(self) -> float:
@@ -202,9 +218,63 @@ class Vehicle(Strict):
     @property
     def rolling_circumference(self) -> float:
         """2 pi times the loaded rolling radius, m."""
-        import math
-
         return 2 * math.pi * self.rolling_radius
+
+    def static_tyre_load(self, tyre: str) -> float:
+        """Static normal force of one tyre of a kind (a key of :data:`TYRE_STIFFNESS_KEYS`), N.
+
+        Driving tyres carry the car's weight (:attr:`driving_tyre_load`); guide and
+        stabilizing tyres their ``preload``.
+        """
+        return self.driving_tyre_load if tyre == "driving_tyre" else getattr(self, tyre).preload
+
+    def static_deflection(self, tyre: str) -> float:
+        """Static radial deflection of one tyre of a kind under its static load, m."""
+        return self.static_tyre_load(tyre) / getattr(getattr(self, tyre), TYRE_STIFFNESS_KEYS[tyre])
+
+
+def check_tyre_statics(vehicle: Vehicle, source: str) -> None:
+    """Refuse a vehicle whose tyres cannot carry their static loads; warn of implausible ones.
+
+    Parameters
+    ----------
+    vehicle : Vehicle
+        A validated vehicle.
+    source : str
+        Where it comes from (file, and the vehicle of a case), for the messages.
+
+    Raises
+    ------
+    CaseError
+        One line per tyre kind whose static deflection (static load / radial
+        stiffness) reaches its unloaded radius: its loaded (rolling) radius, and for a
+        driving tyre the rolling circumference, would be zero or negative.
+
+    Notes
+    -----
+    A static deflection above :data:`PLAUSIBLE_DEFLECTION_SHARE` of the radius is
+    logged as a warning (logger ``monorail_exu.config.vehicle``).
+    """
+    problems = []
+    for tyre, stiffness_key in TYRE_STIFFNESS_KEYS.items():
+        spec = getattr(vehicle, tyre)
+        load, deflection = vehicle.static_tyre_load(tyre), vehicle.static_deflection(tyre)
+        origin = ("the car's weight on its driving tyres" if tyre == "driving_tyre" else f"{tyre}.preload")
+        what = (f"static deflection {deflection:.4g} m under the static load {load / 1e3:.1f} kN ({origin}; "
+                f"{stiffness_key} {getattr(spec, stiffness_key):.4g} N/m)")
+        if deflection >= spec.radius:
+            consequence = (f"the rolling circumference would be {2 * math.pi * (spec.radius - deflection):.4g} m"
+                           if tyre == "driving_tyre" else
+                           f"the loaded radius would be {spec.radius - deflection:.4g} m")
+            problems.append(f"{source}: {tyre}.{stiffness_key}: {what} reaches the tyre's radius "
+                            f"{spec.radius:g} m: {consequence}")
+        elif deflection > PLAUSIBLE_DEFLECTION_SHARE * spec.radius:
+            log.warning("%s: %s.%s: %s is %.0f %% of the tyre's radius %g m (more than %.0f %%: not a plausible "
+                        "tyre deflection, and beyond what the point-contact tyre model describes)",
+                        source, tyre, stiffness_key, what, 100 * deflection / spec.radius, spec.radius,
+                        100 * PLAUSIBLE_DEFLECTION_SHARE)
+    if problems:
+        raise CaseError("\n".join(problems))
 
 
 def known_vehicles() -> dict[str, Path]:
@@ -293,6 +363,12 @@ def load_vehicle(ref: str = "chongqing-l2", overrides: dict | None = None, scale
     scale : dict, optional
         Dotted key -> factor, e.g. ``{"car_body.mass": 1.5}``.
 
+    Raises
+    ------
+    CaseError
+        One line per problem, naming the file and the key, also for tyres that cannot
+        carry their static loads (:func:`check_tyre_statics`).
+
     Examples
     --------
     >>> v = load_vehicle("chongqing-l2")
@@ -303,4 +379,7 @@ def load_vehicle(ref: str = "chongqing-l2", overrides: dict | None = None, scale
     where = source or str(path)
     data = apply_overrides(data, overrides or {}, where)
     data = apply_scale(data, scale or {}, where)
-    return validate_model(Vehicle, data, str(path) if not (overrides or scale) else f"{where} (vehicle {ref})")
+    label = str(path) if not (overrides or scale) else f"{where} (vehicle {ref})"
+    vehicle = validate_model(Vehicle, data, label)
+    check_tyre_statics(vehicle, label)
+    return vehicle

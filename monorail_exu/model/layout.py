@@ -33,12 +33,6 @@ def carbody_cog(vehicle: Vehicle) -> np.ndarray:
     return np.array([0.0, 0.0, vehicle.car_body.cog_height])
 
 
-def driving_tyre_load(vehicle: Vehicle) -> float:
-    """Static load of one driving tyre, N: half the car body and one bogie on four tyres."""
-    per_bogie = vehicle.car_body.mass / vehicle.bogie.count + vehicle.bogie.mass
-    return per_bogie * vehicle.gravity / vehicle.driving_tyre.per_bogie
-
-
 def tyre_layout(vehicle: Vehicle) -> list[TyreSpec]:
     """All tyres of the vehicle, driving tyres first (their spin index is their order).
 
@@ -49,7 +43,7 @@ def tyre_layout(vehicle: Vehicle) -> list[TyreSpec]:
     half_w = vehicle.track_beam.width / 2
     ez = np.array([0.0, 0.0, 1.0])
     ey = np.array([0.0, 1.0, 0.0])
-    load = driving_tyre_load(vehicle)
+    load = vehicle.driving_tyre_load
     tyres: list[TyreSpec] = []
     for b, (bname, xb) in enumerate(zip(BOGIES, bogie_x(vehicle))):
         for axle, dx in ((1, dt.wheelbase / 2), (2, -dt.wheelbase / 2)):
