@@ -31,6 +31,12 @@ log = logging.getLogger(__name__)
 #: Extra simulated time after the record, s: room for the resampling filter's edge.
 TAIL_S = 0.5
 
+#: Share of the record beyond which a tyre off the beam flags the run. Short lift-offs
+#: are physical (a large out-of-round, a local defect) and only reported; a tyre that is
+#: off the beam for more than half the record leaves a vehicle bouncing over the beam,
+#: not rolling on it, which is almost always an input error (``track.scale``, units).
+LIFTOFF_WARNING_SHARE = 0.5
+
 
 @dataclass
 class RunResult:
@@ -69,6 +75,17 @@ class RunResult:
     @property
     def name(self) -> str:
         return self.response.name
+
+    @property
+    def liftoff_share(self) -> dict:
+        """Share of the record (0..1) each tyre of :attr:`liftoff_s` was off the beam."""
+        record_s = self.response.duration_s
+        return {k: v / record_s for k, v in self.liftoff_s.items()}
+
+    @property
+    def tyres_off_beam(self) -> list[str]:
+        """Tyres off the beam for more than :data:`LIFTOFF_WARNING_SHARE` of the record."""
+        return [k for k, share in self.liftoff_share.items() if share > LIFTOFF_WARNING_SHARE]
 
 
 @dataclass
@@ -168,7 +185,22 @@ def simulate_run(case: Case, speed_kmh: float, progress=None) -> RunResult:
                 "start_position_m": case.track.start_position_m + speed * run.run_in_s}
     response = to_response(solution, speed_kmh, run.sample_rate_hz, run.run_in_s, run.duration_s, name, metadata)
     forces, liftoff = _forces_at_output(model, solution, run.sample_rate_hz, run.run_in_s, run.duration_s)
-    return RunResult(response, forces, liftoff, circumference, solution.wall_s, n_steps * settings.step_s)
+    result = RunResult(response, forces, liftoff, circumference, solution.wall_s, n_steps * settings.step_s)
+    _warn_tyres_off_beam(case, result)
+    return result
+
+
+def _warn_tyres_off_beam(case: Case, result: RunResult) -> None:
+    off = result.tyres_off_beam
+    if not off:
+        return
+    share = result.liftoff_share
+    worst = max(off, key=share.get)
+    n_tyres = sum(k.endswith("_normal_force") for k in result.forces)
+    log.warning("%s: %g km/h: %d of %d tyres were off the beam for more than %.0f %% of the record (%s: %.0f %%); "
+                "the results do not describe a vehicle rolling on its beam (check track.scale and the inputs)",
+                case.source, result.response.speed_kmh, len(off), n_tyres, 100 * LIFTOFF_WARNING_SHARE, worst,
+                100 * share[worst])
 
 
 def _forces_at_output(model, solution, fs, t_start, duration):
@@ -196,14 +228,21 @@ def _forces_at_output(model, solution, fs, t_start, duration):
 
 
 def case_metrics(case: Case, runs: list[RunResult]) -> dict:
-    """The content of ``metrics.json``."""
+    """The content of ``metrics.json``.
+
+    Per run: ``tyre_liftoff_s`` (s) and ``tyre_liftoff_share`` (share of the record, 0..1)
+    of every tyre that lifted off, and ``tyres_off_beam_warning``: true when a tyre was off
+    the beam for more than :data:`LIFTOFF_WARNING_SHARE` of the record.
+    """
     out = {"case": case.name, "runs": {}}
     for r in runs:
         entry = {"speed_kmh": r.response.speed_kmh,
                  "solver_wall_s": round(r.solver_wall_s, 4),
                  "real_time_factor": round(r.real_time_factor, 3),
                  "rolling_circumference_m": round(r.rolling_circumference_m, 5),
-                 "tyre_liftoff_s": {k: round(v, 4) for k, v in r.liftoff_s.items()}}
+                 "tyre_liftoff_s": {k: round(v, 4) for k, v in r.liftoff_s.items()},
+                 "tyre_liftoff_share": {k: round(v, 4) for k, v in r.liftoff_share.items()},
+                 "tyres_off_beam_warning": bool(r.tyres_off_beam)}
         entry.update(run_metrics(r.response))
         out["runs"][r.name] = entry
     return out
@@ -229,7 +268,8 @@ def write_case_results(result: CaseResult, folder: Path) -> None:
 
         (folder / "plots").mkdir()
         for r in result.runs:
-            plot_run_spectra(r.response).savefig(folder / "plots" / r.name.replace(".csv", "_spectra.png"), dpi=110)
+            fig = plot_run_spectra(r.response, rolling_circumference_m=r.rolling_circumference_m)
+            fig.savefig(folder / "plots" / r.name.replace(".csv", "_spectra.png"), dpi=110)
 
 
 def default_out(case: Case) -> Path:
