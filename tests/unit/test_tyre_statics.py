@@ -7,7 +7,7 @@ import yaml
 
 from monorail_exu.cli.main import main
 from monorail_exu.config.case import load_case
-from monorail_exu.config.vehicle import PLAUSIBLE_DEFLECTION_SHARE, load_vehicle
+from monorail_exu.config.vehicle import PLAUSIBLE_DEFLECTION_SHARE, known_vehicles, load_vehicle
 from monorail_exu.errors import CaseError
 from monorail_exu.model.layout import tyre_layout
 from tests.conftest import CASES
@@ -112,7 +112,7 @@ def test_cli_exit_2_one_line_nothing_written(command, tmp_path, capsys):
 
 
 def test_validate_refuses_an_impossible_vehicle_file(tmp_path, capsys):
-    data = yaml.safe_load((CASES / "vehicles" / "chongqing-l2.yaml").read_text())
+    data = yaml.safe_load(known_vehicles()["chongqing-l2"].read_text())
     data["guide_tyre"]["radial_stiffness"] = 1e4
     path = tmp_path / "soft.yaml"
     path.write_text(yaml.safe_dump(data))
