@@ -14,7 +14,8 @@ from typing import Annotated, Any, Literal
 import yaml
 from pydantic import Field, field_validator
 
-from monorail_exu.config.schema import Strict, read_yaml, set_dotted, validate_model
+from monorail_exu.config.keys import check_model_key, parse_key, set_key
+from monorail_exu.config.schema import Strict, read_yaml, validate_model
 from monorail_exu.config.vehicle import Vehicle, load_vehicle
 from monorail_exu.errors import CaseError
 
@@ -211,20 +212,20 @@ class Case:
         """A new case with dotted keys replaced.
 
         ``{"run.speeds_kmh": [60], "scale.car_body.mass": 1.5,
-        "overrides.air_spring.vertical_stiffness": 4.5e5}``: keys under ``scale.`` and
-        ``overrides.`` name vehicle parameters (dotted, as in the vehicle file).
+        "overrides.air_spring.vertical_stiffness": 4.5e5,
+        "wheels.out_of_round[0].amplitude_mm": 3}``: keys follow
+        :mod:`monorail_exu.config.keys`; see :func:`apply_changes`.
+
+        Raises
+        ------
+        CaseError
+            A malformed key, a key the case schema does not have (with a
+            did-you-mean), a list index that does not exist, or an invalid result.
         """
-        data = copy.deepcopy(self._raw)
-        for key, value in changes.items():
-            head, _, rest = key.partition(".")
-            if head in ("scale", "overrides") and rest:
-                data.setdefault(head, {})
-                if not isinstance(data[head], dict):
-                    raise CaseError(f"{self.source}: {head}: expected a mapping")
-                data[head][rest] = value
-            else:
-                set_dotted(data, key, value, self.source, "(--set)", create=True)
-        return Case(data, self.source, self.folder)
+        where = {key: f"{self.source}: {key}" for key in changes}
+        for key in changes:
+            check_case_key(key, where[key], full_hint=False)
+        return Case(apply_changes(self._raw, changes, where), self.source, self.folder)
 
     def to_dict(self) -> dict:
         """The case as given (no defaults filled in)."""
@@ -241,15 +242,95 @@ class Case:
         return f"Case({self.name!r}, vehicle={self.vehicle.name!r}, speeds_kmh={self.run.speeds_kmh})"
 
 
+def split_vehicle_key(key: str) -> tuple[str, str] | None:
+    """``scale.car_body.mass`` -> ``('scale', 'car_body.mass')``; None for a case key.
+
+    Keys under ``scale.`` and ``overrides.`` name vehicle parameters (as in the
+    vehicle file); the rest of such a key is the key of the ``scale`` /
+    ``overrides`` mapping.
+    """
+    head, _, rest = key.partition(".")
+    return (head, rest) if head in ("scale", "overrides") and rest else None
+
+
+def check_case_key(key: str, where: str, full_hint: bool = True) -> None:
+    """Refuse a malformed key, or a case key the case schema has no place for.
+
+    Vehicle keys (``scale.`` / ``overrides.``) are checked for their form only:
+    the vehicle checks their names when the case is built.
+
+    Raises
+    ------
+    CaseError
+        ``where: problem``, with a did-you-mean suggestion for an unknown name.
+    """
+    parts = parse_key(key, where)
+    if split_vehicle_key(key) is None:
+        check_model_key(CaseModel, parts, where, full_hint=full_hint)
+
+
+def apply_changes(data: dict, changes: dict[str, Any], where: dict[str, str] | None = None) -> dict:
+    """Copy of a raw case mapping with dotted-key changes applied.
+
+    Keys under ``scale.`` / ``overrides.`` set an entry of that mapping (the
+    factor or value of a vehicle parameter); any other key is set in the case,
+    creating missing sections, while a list index (``wheels.out_of_round[0]``)
+    must exist in ``data``. The values are copied.
+
+    Parameters
+    ----------
+    data : dict
+        Raw case mapping (:meth:`Case.to_dict`).
+    changes : dict
+        Dotted key -> value.
+    where : dict, optional
+        Dotted key -> prefix of its error messages (default: the key).
+
+    Raises
+    ------
+    CaseError
+        A malformed key, an index that does not exist, a section that is a value.
+    """
+    out = copy.deepcopy(data)
+    for key, value in changes.items():
+        place = (where or {}).get(key, key)
+        value = copy.deepcopy(value)
+        vehicle_key = split_vehicle_key(key)
+        if vehicle_key is not None:
+            head, rest = vehicle_key
+            parse_key(rest, place)
+            section = out.setdefault(head, {})
+            if not isinstance(section, dict):
+                raise CaseError(f"{place}: the case's {head} is not a mapping")
+            section[rest] = value
+            continue
+        parts = parse_key(key, place)
+        if parts[0] == "format":
+            raise CaseError(f"{place}: the format of a case cannot be changed")
+        set_key(out, parts, value, place, create=True)
+    return out
+
+
 def parse_set(items: list[str]) -> dict[str, Any]:
-    """``KEY=VALUE`` strings of the command line to a dict (values parsed as YAML)."""
+    """``KEY=VALUE`` strings of the command line to a dict (values parsed as YAML).
+
+    Keys follow :mod:`monorail_exu.config.keys` (``wheels.out_of_round[0].amplitude_mm=3``).
+
+    Raises
+    ------
+    CaseError
+        ``--set ITEM: problem`` for a missing ``=``, a malformed key or a value that
+        is not YAML.
+    """
     out = {}
     for item in items or []:
         key, sep, value = item.partition("=")
+        key = key.strip()
         if not sep or not key:
             raise CaseError(f"--set {item}: expected KEY=VALUE, e.g. run.speeds_kmh=[60]")
+        parse_key(key, f"--set {item}")
         try:
-            out[key.strip()] = yaml.safe_load(value)
+            out[key] = yaml.safe_load(value)
         except yaml.YAMLError:
             raise CaseError(f"--set {item}: value is not valid YAML") from None
     return out

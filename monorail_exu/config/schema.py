@@ -13,6 +13,7 @@ from typing import Any
 import yaml
 from pydantic import BaseModel, ConfigDict, ValidationError
 
+from monorail_exu.config.keys import format_key
 from monorail_exu.errors import CaseError
 
 
@@ -54,13 +55,7 @@ def _model_in(annotation: Any) -> Any:
 
 def format_loc(loc: tuple) -> str:
     """Dotted key path with list indices in brackets: ``runs[1].speed_kmh``."""
-    out = ""
-    for part in loc:
-        if isinstance(part, int):
-            out += f"[{part}]"
-        else:
-            out += ("." if out else "") + str(part)
-    return out or "(top level)"
+    return format_key(loc) or "(top level)"
 
 
 def error_lines(exc: ValidationError, model: type[BaseModel], source: str) -> list[str]:
@@ -121,33 +116,3 @@ def read_yaml(path: str | Path) -> dict:
     if not isinstance(data, dict):
         raise CaseError(f"{path}: expected a mapping of keys at the top level")
     return data
-
-
-def get_dotted(data: dict, key: str):
-    """Value at a dotted key path; KeyError naming the first missing part."""
-    node = data
-    for part in key.split("."):
-        if not isinstance(node, dict) or part not in node:
-            raise KeyError(part)
-        node = node[part]
-    return node
-
-
-def set_dotted(data: dict, key: str, value, source: str, section: str, create: bool = False) -> None:
-    """Set a dotted key path in nested dicts, refusing unknown paths with a hint."""
-    parts = key.split(".")
-    node = data
-    for i, part in enumerate(parts):
-        last = i == len(parts) - 1
-        if not isinstance(node, dict):
-            raise CaseError(f"{source}: {section}.{key}: '{'.'.join(parts[:i])}' is not a section")
-        if part not in node and not create:
-            hint = difflib.get_close_matches(part, [str(k) for k in node], n=1)
-            msg = f"{source}: {section}.{key}: unknown key '{part}'"
-            if hint:
-                msg += f" (did you mean '{'.'.join(parts[:i] + [hint[0]])}'?)"
-            raise CaseError(msg)
-        if last:
-            node[part] = value
-        else:
-            node = node.setdefault(part, {}) if create else node[part]

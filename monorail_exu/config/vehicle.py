@@ -16,7 +16,8 @@ from typing import Annotated, Literal
 
 from pydantic import Field, field_validator, model_validator
 
-from monorail_exu.config.schema import Strict, get_dotted, read_yaml, set_dotted, validate_model
+from monorail_exu.config.keys import lookup, model_has_key, set_key
+from monorail_exu.config.schema import Strict, read_yaml, validate_model
 from monorail_exu.errors import CaseError
 
 Positive = Annotated[float, Field(gt=0)]
@@ -235,48 +236,36 @@ def vehicle_data(ref: str, relative_to: Path | None = None, source: str = "vehic
     return read_yaml(path), path
 
 
-def _schema_path(key: str) -> bool:
-    """True if a dotted key names a field of the vehicle schema (present in a file or not)."""
-    model = Vehicle
-    for part in key.split("."):
-        fields = getattr(model, "model_fields", None)
-        if not fields or part not in fields:
-            return False
-        annotation = fields[part].annotation
-        model = next((a for a in (annotation, *getattr(annotation, "__args__", ()))
-                      if isinstance(a, type) and issubclass(a, Strict)), None)
-    return True
-
-
 def apply_overrides(data: dict, overrides: dict, source: str) -> dict:
     """Copy of ``data`` with dotted keys replaced (``air_spring.vertical_stiffness``).
 
-    A key the file leaves at its schema default (``car_body.bending.modal_mass``) may
-    be set too; anything else unknown is refused with a did-you-mean suggestion.
+    Keys follow :mod:`monorail_exu.config.keys` (list entries by index,
+    ``car_body.inertia[0]``). A key the file leaves at its schema default
+    (``car_body.bending.modal_mass``) may be set too; anything else unknown is
+    refused with a did-you-mean suggestion.
     """
     out = copy.deepcopy(data)
     for key, value in (overrides or {}).items():
-        set_dotted(out, key, value, source, "overrides", create=_schema_path(key))
+        set_key(out, key, value, f"{source}: overrides.{key}", create=model_has_key(Vehicle, key))
     return out
 
 
 def apply_scale(data: dict, scale: dict, source: str) -> dict:
-    """Copy of ``data`` with dotted keys multiplied by factors (lists elementwise)."""
+    """Copy of ``data`` with dotted keys multiplied by factors (lists elementwise).
+
+    Keys follow :mod:`monorail_exu.config.keys`; they must exist in ``data``.
+    """
     out = copy.deepcopy(data)
     for key, factor in (scale or {}).items():
         if isinstance(factor, bool) or not isinstance(factor, (int, float)) or factor <= 0:
             raise CaseError(f"{source}: scale.{key}: factor must be a positive number (got {factor!r})")
-        try:
-            value = get_dotted(out, key)
-        except KeyError:
-            set_dotted(out, key, None, source, "scale")  # raises with a did-you-mean
-            raise
+        value = lookup(out, key, f"{source}: scale.{key}")
         if isinstance(value, bool) or not (
             isinstance(value, (int, float)) or (isinstance(value, list) and all(isinstance(v, (int, float)) for v in value))
         ):
             raise CaseError(f"{source}: scale.{key}: only numbers can be scaled (value is {value!r})")
         scaled = [v * factor for v in value] if isinstance(value, list) else value * factor
-        set_dotted(out, key, scaled, source, "scale")
+        set_key(out, key, scaled, f"{source}: scale.{key}")
     return out
 
 
