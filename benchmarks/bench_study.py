@@ -32,7 +32,7 @@ import tempfile
 import time
 from pathlib import Path
 
-from monorail_exu.studies.study import load_study, run_study
+from monorail_exu.studies import load_study, run_study
 
 ROOT = Path(__file__).resolve().parents[1]
 STUDY = ROOT / "cases" / "studies" / "fig14_scaling.yaml"

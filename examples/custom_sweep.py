@@ -1,8 +1,8 @@
 """A custom parameter sweep from Python: air-spring damping vs ride comfort.
 
 What a study file cannot express is easy from Python: build the variants with
-:meth:`Case.with_overrides`, wrap them in a :class:`~monorail_exu.studies.study.Study` and
-run it with :func:`~monorail_exu.studies.study.run_study`, which runs the tasks (variant x
+:meth:`Case.with_overrides`, wrap them in a :class:`~monorail_exu.studies.Study` and
+run it with :func:`~monorail_exu.studies.run_study`, which runs the tasks (variant x
 speed) on all cores, stores every finished task at once and, when run again, only
 computes what is missing (so Ctrl-C and a rerun lose nothing).
 
@@ -27,8 +27,7 @@ import logging
 from pathlib import Path
 
 from monorail_exu.config.case import load_case
-from monorail_exu.studies.plots import plot_sensitivity
-from monorail_exu.studies.study import Study, run_study
+from monorail_exu.studies import Study, plot_sensitivity, run_study
 
 ROOT = Path(__file__).resolve().parents[1]
 

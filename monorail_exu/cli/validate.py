@@ -44,7 +44,7 @@ def validate_file(path: str | Path) -> str:
         read_measurement(path.parent)
         return "measured data set (monorail-measurement/1)"
     if fmt == "monorail-study/1":
-        from monorail_exu.studies.study import load_study
+        from monorail_exu.studies import load_study
 
         load_study(path)
         return "study (monorail-study/1)"

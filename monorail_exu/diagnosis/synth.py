@@ -58,6 +58,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 import yaml
 
+from monorail_exu.config.keys import check_data_key
 from monorail_exu.errors import CaseError
 from monorail_exu.response import Response
 
@@ -261,15 +262,7 @@ def _effect_parameters(effect: str, parameters: dict | None) -> dict:
 
 def _check_vehicle_key(key: str, vehicle_raw: dict) -> None:
     """Refuse a ``parameter_mismatch`` key that is not a numeric vehicle parameter."""
-    node: Any = vehicle_raw
-    parts = key.split(".")
-    for i, part in enumerate(parts):
-        if not isinstance(node, dict) or part not in node:
-            options = [str(k) for k in node] if isinstance(node, dict) else []
-            hint = difflib.get_close_matches(part, options, n=1)
-            raise CaseError(f"--effect parameter_mismatch: --parameter {key}: unknown vehicle key '{part}'"
-                            + (f" (did you mean '{'.'.join(parts[:i] + [hint[0]])}'?)" if hint else ""))
-        node = node[part]
+    node = check_data_key(vehicle_raw, key, f"--effect parameter_mismatch: --parameter {key}", what="vehicle key")
     numeric = (isinstance(node, (int, float)) and not isinstance(node, bool)) or (
         isinstance(node, list) and node and all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in node))
     if not numeric:

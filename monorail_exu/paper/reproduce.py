@@ -250,7 +250,7 @@ def fig10_sweep(settings: Settings) -> list[dict]:
                              "bogie_front_z_amplitude": e * unit["bogie_front_z.oor_amplitude"],
                              "max_liftoff_s": float("nan"), "mode": "linear"})
         return rows
-    from monorail_exu.studies.study import Study, run_study
+    from monorail_exu.studies import Study, run_study
 
     cases, labels, params = [], [], []
     for e in ECCENTRICITIES_MM:
@@ -271,7 +271,7 @@ def fig10_sweep(settings: Settings) -> list[dict]:
 
 def fig14_sweep(settings: Settings) -> list[dict]:
     """Amplitude at v / C with car-body mass, bogie mass, air-spring stiffness scaled."""
-    from monorail_exu.studies.study import Study, run_study
+    from monorail_exu.studies import Study, run_study
 
     cases, labels, params = [], [], []
     for key in SCALED_KEYS:

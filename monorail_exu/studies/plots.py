@@ -1,6 +1,6 @@
 """Sensitivity plots of a parameter study: a metric against a varied key, one line per speed.
 
-The functions take the rows of :class:`monorail_exu.studies.study.StudyResult` (or of
+The functions take the rows of :class:`monorail_exu.studies.run.StudyResult` (or of
 ``study.csv`` read back) and return :class:`matplotlib.figure.Figure` objects
 built without pyplot (no global figure state; safe in worker threads and
 notebooks). :func:`write_study_plots` writes the PNGs of ``<out>/plots/``.

@@ -15,9 +15,11 @@ from pathlib import Path
 
 import pytest
 
-import monorail_exu.studies.study as study_mod
+import monorail_exu.studies.executors as executors_mod
+import monorail_exu.studies.work as work_mod
+from monorail_exu.cli.study import add_study_parser
 from monorail_exu.errors import CaseError, SolverError
-from monorail_exu.studies.study import TIMING_KEYS, Study, load_study, run_study
+from monorail_exu.studies import TIMING_KEYS, Study, load_study, run_study
 
 ROOT = Path(__file__).resolve().parents[2]
 BASE = ROOT / "cases" / "chongqing_oor.yaml"
@@ -106,13 +108,13 @@ def test_resume_computes_only_the_missing_task(tiny_path, serial, tmp_path, monk
     mtimes = {p: p.stat().st_mtime_ns for p in files if p != removed}
 
     calls = []
-    original = study_mod._compute
+    original = work_mod._compute
 
     def counting(case, speed, mode):
         calls.append(speed)
         return original(case, speed, mode)
 
-    monkeypatch.setattr(study_mod, "_compute", counting)
+    monkeypatch.setattr(work_mod, "_compute", counting)
     again = run_study(load_study(tiny_path), out=out, workers=2, progress=False, plot_metrics=[])
     assert again.computed == 1 and again.reused == 3 and len(calls) == 1
     assert removed.is_file()
@@ -146,7 +148,7 @@ def test_keys_follow_content(tiny_path, tmp_path):
 
 
 def test_failed_task_is_reported_and_retried(tiny_path, serial, tmp_path, monkeypatch):
-    original = study_mod._compute
+    original = work_mod._compute
     heavy = serial.rows[2]  # scale.car_body.mass=1.2
 
     def flaky(case, speed, mode):
@@ -154,9 +156,9 @@ def test_failed_task_is_reported_and_retried(tiny_path, serial, tmp_path, monkey
             raise SolverError(f"time integration did not converge at t = 3.000 s (speed {speed:g} km/h)")
         return original(case, speed, mode)
 
-    monkeypatch.setattr(study_mod, "_compute", flaky)
+    monkeypatch.setattr(work_mod, "_compute", flaky)
     # forked pool workers see the patch; elsewhere (spawn) run in-process
-    workers = 2 if study_mod._mp_context().get_start_method() == "fork" else 1
+    workers = 2 if executors_mod._mp_context().get_start_method() == "fork" else 1
     out = tmp_path / "out"
     res = run_study(load_study(tiny_path), out=out, workers=workers, progress=False, plot_metrics=[])
     assert res.computed == 4 and len(res.failed) == 2
@@ -173,7 +175,7 @@ def test_failed_task_is_reported_and_retried(tiny_path, serial, tmp_path, monkey
         table = list(csv.DictReader(f))
     assert sum(1 for r in table if r["error"]) == 2
 
-    monkeypatch.setattr(study_mod, "_compute", original)
+    monkeypatch.setattr(work_mod, "_compute", original)
     retry = run_study(load_study(tiny_path), out=out, workers=2, progress=False, plot_metrics=[])
     assert retry.computed == 2 and retry.failed == []
     assert not list((out / "tasks").glob("*.error.json"))
@@ -242,7 +244,7 @@ def test_cli_study_command(tiny_path, serial, tmp_path, capsys):
     out = tmp_path / "out"
     shutil.copytree(serial.out, out)
     parser = argparse.ArgumentParser()
-    study_mod.add_study_parser(parser.add_subparsers(dest="command"))
+    add_study_parser(parser.add_subparsers(dest="command"))
     args = parser.parse_args(["study", str(tiny_path), "--out", str(out), "--workers", "2", "--quiet"])
     assert args.func(args) == 0
     printed = capsys.readouterr().out

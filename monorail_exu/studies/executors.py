@@ -1,0 +1,271 @@
+"""Running the tasks of a study: in this process, on local processes, or on Dask.
+
+Every executor calls ``on_result(task, metrics, error, traceback_text)`` once per
+task as it finishes. Local processes are forked on Linux; if one dies, the
+unfinished tasks run again in a new pool. On a Dask distributed cluster the
+workers must have monorail-exu installed (:func:`~monorail_exu.studies.work.run_task`
+is sent by reference).
+"""
+from __future__ import annotations
+
+import logging
+import multiprocessing
+import os
+import re
+import sys
+import time
+import traceback
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Any
+
+from monorail_exu.errors import CaseError
+from monorail_exu.studies.study import Study, Task
+from monorail_exu.studies.work import TaskError, run_task
+
+log = logging.getLogger(__name__)
+
+def _init_worker(parent_pid: int | None = None) -> None:
+    """Set up a pool worker: ignore Ctrl-C (the main process stops the pool), and end
+    when the main process dies (killed: no orphaned workers)."""
+    import signal
+
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    if parent_pid is None:
+        return
+    if sys.platform.startswith("linux"):
+        try:
+            import ctypes
+
+            libc = ctypes.CDLL(None, use_errno=True)
+            libc.prctl(1, signal.SIGTERM, 0, 0, 0)  # PR_SET_PDEATHSIG
+        except Exception:  # pragma: no cover - no prctl: the watchdog below does it
+            pass
+    if os.getppid() != parent_pid:  # the parent died before prctl took effect
+        os._exit(1)
+    import threading
+
+    def watchdog():
+        while True:
+            time.sleep(2.0)
+            if os.getppid() != parent_pid:
+                os._exit(1)
+
+    threading.Thread(target=watchdog, name="parent-watchdog", daemon=True).start()
+
+
+#: ``on_result(task, metrics, error, traceback_text)``: called once per finished task.
+OnResult = Callable[[Task, "dict | None", "str | None", str], None]
+
+
+def run_in_process(study: Study, tasks: list[Task], on_result: OnResult) -> None:
+    """Run tasks one after the other in this process."""
+    for task in tasks:
+        try:
+            metrics = run_task(*study.task_args(task))
+        except TaskError as exc:
+            on_result(task, None, exc.message, exc.traceback_text)
+        else:
+            on_result(task, metrics, None, "")
+
+
+def _mp_context():
+    """fork on Linux (no main-module guard needed in user scripts, instant start;
+    the pool is started before any progress-bar thread), else the platform default."""
+    if sys.platform.startswith("linux") and "fork" in multiprocessing.get_all_start_methods():
+        return multiprocessing.get_context("fork")
+    return multiprocessing.get_context()
+
+
+def _stop_pool(executor, futures) -> None:
+    """Cancel what has not started, and end the worker processes (their running tasks
+    are lost and computed on the next run)."""
+    for fut in futures:
+        fut.cancel()
+    processes = list((getattr(executor, "_processes", None) or {}).values())  # before shutdown clears it
+    terminate = getattr(executor, "terminate_workers", None)  # Python >= 3.14
+    if terminate is not None:
+        try:
+            terminate()
+        except Exception:  # pragma: no cover
+            pass
+    for proc in processes:
+        try:
+            proc.terminate()
+        except Exception:  # pragma: no cover - already gone
+            pass
+    executor.shutdown(wait=False, cancel_futures=True)
+
+
+def _error_of(exc: BaseException) -> tuple[str, str]:
+    if isinstance(exc, TaskError):
+        return exc.message, exc.traceback_text
+    return f"{type(exc).__name__}: {exc}", "".join(traceback.format_exception(exc))
+
+
+def _pool_round(study: Study, tasks: list[Task], on_result: OnResult, workers: int,
+                on_started: Callable[[], None]) -> tuple[set[str], bool]:
+    """Run tasks in one process pool; return the keys finished and whether the pool
+    broke (a worker process died: crash, out of memory, killed)."""
+    from concurrent.futures import ProcessPoolExecutor, as_completed
+    from concurrent.futures.process import BrokenProcessPool
+
+    executor = ProcessPoolExecutor(max_workers=workers, mp_context=_mp_context(), initializer=_init_worker,
+                                   initargs=(os.getpid(),))
+    futures: dict = {}
+    finished: set[str] = set()
+    broken = False
+    try:
+        for task in tasks:
+            futures[executor.submit(run_task, *study.task_args(task))] = task
+        on_started()
+        for fut in as_completed(futures):
+            task = futures[fut]
+            exc = fut.exception()
+            if isinstance(exc, BrokenProcessPool):
+                broken = True
+                continue
+            if exc is None:
+                on_result(task, fut.result(), None, "")
+            else:
+                on_result(task, None, *_error_of(exc))
+            finished.add(task.key)
+    except BaseException:
+        _stop_pool(executor, futures)
+        raise
+    executor.shutdown(wait=True)
+    return finished, broken
+
+
+def run_pool(study: Study, tasks: list[Task], on_result: OnResult, workers: int,
+              on_started: Callable[[], None] = lambda: None) -> None:
+    """Run tasks on local worker processes.
+
+    If a worker process dies, the tasks not finished are run again in a new pool;
+    when a round makes no progress, the first remaining task is run alone, and
+    recorded as failed if its process dies again.
+    """
+    remaining = list(tasks)
+    started = False
+
+    def started_once():
+        nonlocal started
+        if not started:
+            started = True
+            on_started()
+
+    while remaining:
+        finished, broken = _pool_round(study, remaining, on_result, min(workers, len(remaining)), started_once)
+        remaining = [t for t in remaining if t.key not in finished]
+        if not broken or not remaining:
+            continue
+        log.warning("a worker process died; %d tasks to run again", len(remaining))
+        if finished:
+            continue
+        suspect = remaining[0]
+        alone, broken = _pool_round(study, [suspect], on_result, 1, started_once)
+        if broken and not alone:
+            on_result(suspect, None, "WorkerDied: the worker process running this task died "
+                      "(crash in the solver, or out of memory)", "")
+        remaining = remaining[1:]
+
+
+#: Seconds to wait for a Dask scheduler to answer before giving up.
+CONNECT_TIMEOUT_S = 5.0
+
+_ADDRESS_RE = re.compile(r"^(?:(?:tcp|tls|ws|wss|ucx)://)?(?:\[[0-9A-Fa-f:.]+\]|[A-Za-z0-9_.\-]+):(?P<port>\d{1,5})$")
+
+
+def check_scheduler_address(address: str) -> None:
+    """Refuse a Dask scheduler address that is not ``[protocol://]host:port``.
+
+    Raises
+    ------
+    CaseError
+        ``--scheduler ADDRESS: not a scheduler address (...)``.
+    """
+    m = _ADDRESS_RE.match(address) if isinstance(address, str) else None
+    if m is None or not 0 < int(m.group("port")) < 65536:
+        raise CaseError(f"--scheduler {address}: not a scheduler address "
+                        f"(expected [tcp://]host:port, e.g. tcp://10.0.0.5:8786)")
+
+
+@dataclass
+class DaskConnection:
+    """A Dask distributed client for a study, and whether the study opened it."""
+
+    distributed: Any
+    client: Any
+    own: bool
+
+    def close(self) -> None:
+        """Close the client if the study opened it."""
+        if self.own:
+            self.client.close()
+
+
+def connect_dask(scheduler: Any, timeout_s: float = CONNECT_TIMEOUT_S) -> DaskConnection:
+    """Connect to a Dask scheduler (an address) or take a client as it is.
+
+    Parameters
+    ----------
+    scheduler : str or distributed.Client
+        ``[tcp://]host:port`` of a running scheduler, or a client.
+    timeout_s : float
+        Seconds to wait for the scheduler, s.
+
+    Raises
+    ------
+    CaseError
+        Dask distributed is not installed, the address is malformed, or no
+        scheduler answered within ``timeout_s``.
+    """
+    try:
+        import distributed
+    except ImportError as exc:
+        raise CaseError(f"--scheduler {scheduler}: running on a Dask cluster needs Dask distributed, "
+                        f"which is not installed (pip install 'monorail-exu[dask]')") from exc
+    if hasattr(scheduler, "submit"):
+        return DaskConnection(distributed, scheduler, False)
+    check_scheduler_address(scheduler)
+    try:
+        client = distributed.Client(scheduler, set_as_default=False, timeout=timeout_s)
+    except (OSError, TimeoutError, ValueError) as exc:
+        reason = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
+        raise CaseError(f"--scheduler {scheduler}: no Dask scheduler answered within {timeout_s:g} s "
+                        f"({reason})") from None
+    return DaskConnection(distributed, client, True)
+
+
+def run_dask(study: Study, tasks: list[Task], on_result: OnResult, dask: DaskConnection) -> None:
+    """Run tasks on a Dask cluster (the connection stays open)."""
+    client = dask.client
+    futures: dict = {}
+    try:
+        for task in tasks:
+            fut = client.submit(run_task, *study.task_args(task), pure=False, retries=0)
+            futures[fut] = task
+        for fut in dask.distributed.as_completed(list(futures), loop=client.loop):
+            task = futures[fut]
+            try:
+                metrics = fut.result()
+            except Exception as exc:  # the worker's exception, re-raised here
+                on_result(task, None, *_error_of(exc))
+            else:
+                on_result(task, metrics, None, "")
+            fut.release()
+    except BaseException:
+        try:
+            client.cancel(list(futures))
+        except Exception:  # pragma: no cover
+            pass
+        raise
+
+
+def cpu_count() -> int:
+    """Cores this process may use."""
+    try:
+        return len(os.sched_getaffinity(0)) or 1
+    except AttributeError:  # pragma: no cover - not on Linux
+        return os.cpu_count() or 1
+

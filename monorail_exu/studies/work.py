@@ -1,0 +1,107 @@
+"""The unit of work of a study: one variant at one speed, computed from plain data.
+
+:func:`run_task` is the worker function of every executor (module level, plain
+picklable arguments, so that it can be sent by reference to a Dask cluster).
+"""
+from __future__ import annotations
+
+import time
+import traceback
+from pathlib import Path
+
+from monorail_exu.config.case import Case
+
+#: Metrics of a task that measure the computer, not the vehicle (they differ between
+#: identical runs).
+TIMING_KEYS = ("solver_wall_s", "real_time_factor", "task_wall_s")
+
+
+class TaskError(Exception):
+    """A task failed; carries the original exception's type, message and traceback
+    as text (picklable whatever the original was)."""
+
+    def __init__(self, message: str, traceback_text: str = ""):
+        super().__init__(message)
+        self.message = message
+        self.traceback_text = traceback_text
+
+    def __reduce__(self):
+        return (TaskError, (self.message, self.traceback_text))
+
+
+def _compute(case: Case, speed_kmh: float, mode: str) -> dict:
+    """Metrics of one case at one speed (see :func:`run_task`)."""
+    if mode == "linear":
+        from monorail_exu.linear.path import linear_run_metrics
+
+        return dict(linear_run_metrics(case, speed_kmh))
+    from monorail_exu.simulation.metrics import flat_metrics
+    from monorail_exu.simulation.run import simulate_run
+
+    result = simulate_run(case, speed_kmh)
+    metrics = flat_metrics(result.response, result.rolling_circumference_m)
+    metrics["solver_wall_s"] = float(result.solver_wall_s)
+    metrics["real_time_factor"] = float(result.real_time_factor)
+    metrics["max_liftoff_s"] = float(max(result.liftoff_s.values(), default=0.0))
+    return metrics
+
+
+def run_task(case_data: dict, source: str, folder: str, speed_kmh: float, mode: str) -> dict:
+    """Compute one task: the worker function of every executor (module level, plain data).
+
+    Parameters
+    ----------
+    case_data : dict
+        Raw case mapping of the variant (``run.speeds_kmh`` = ``[speed_kmh]``).
+    source : str
+        Name of the case's file, for messages.
+    folder : str
+        Folder relative paths of the case are resolved against.
+    speed_kmh : float
+    mode : {'time', 'linear'}
+        ``time``: :func:`~monorail_exu.simulation.run.simulate_run` then
+        :func:`~monorail_exu.simulation.metrics.flat_metrics` plus ``solver_wall_s``,
+        ``real_time_factor`` and ``max_liftoff_s`` (longest lift-off of any tyre, s);
+        ``linear``: ``monorail_exu.linear.path.linear_run_metrics``. Both add
+        ``task_wall_s``.
+
+    Returns
+    -------
+    dict
+        Metric name -> float.
+
+    Raises
+    ------
+    TaskError
+        Whatever went wrong, as ``Type: message`` with the traceback text.
+    """
+    start = time.perf_counter()
+    try:
+        case = Case(case_data, source, Path(folder))
+        metrics = _compute(case, float(speed_kmh), mode)
+    except Exception as exc:
+        raise TaskError(f"{type(exc).__name__}: {exc}", traceback.format_exc()) from None
+    metrics["task_wall_s"] = time.perf_counter() - start
+    return {k: plain_value(v) for k, v in metrics.items()}
+
+
+def plain_value(v):
+    """A metric or parameter value as a plain Python value (numpy scalars and arrays
+    become float / int / list)."""
+    if v is None or isinstance(v, (bool, str)):
+        return v
+    if isinstance(v, int):
+        return int(v)
+    if isinstance(v, float):
+        return float(v)
+    if isinstance(v, (list, tuple)):
+        return [plain_value(x) for x in v]
+    if isinstance(v, dict):
+        return {str(k): plain_value(x) for k, x in v.items()}
+    if hasattr(v, "tolist"):
+        return plain_value(v.tolist())
+    try:
+        return float(v)
+    except (TypeError, ValueError):
+        return str(v)
+
