@@ -228,12 +228,21 @@ def connect_dask(scheduler: Any, timeout_s: float = CONNECT_TIMEOUT_S) -> DaskCo
     if hasattr(scheduler, "submit"):
         return DaskConnection(distributed, scheduler, False)
     check_scheduler_address(scheduler)
+    # made in two steps so that a client that failed to connect can be closed at once (left to the
+    # garbage collector, it blocks the exit of the program for its own close timeout)
+    client = distributed.Client.__new__(distributed.Client)
     try:
-        client = distributed.Client(scheduler, set_as_default=False, timeout=timeout_s)
-    except (OSError, TimeoutError, ValueError) as exc:
+        client.__init__(scheduler, set_as_default=False, timeout=timeout_s)
+    except Exception as exc:  # refused, timed out, or an answer that is not a Dask scheduler's
+        try:
+            client.close(timeout=1)
+        except Exception:  # pragma: no cover - nothing was opened
+            pass
         reason = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
-        raise CaseError(f"--scheduler {scheduler}: no Dask scheduler answered within {timeout_s:g} s "
-                        f"({reason})") from None
+        if isinstance(exc, (OSError, TimeoutError)):
+            raise CaseError(f"--scheduler {scheduler}: no Dask scheduler answered within {timeout_s:g} s "
+                            f"({reason})") from None
+        raise CaseError(f"--scheduler {scheduler}: not a Dask scheduler ({type(exc).__name__}: {reason})") from None
     return DaskConnection(distributed, client, True)
 
 

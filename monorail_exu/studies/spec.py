@@ -85,11 +85,12 @@ def _load_base(ref: Any, path: Path) -> Case:
     return base
 
 
-def _key_problems(data: dict, base: Case, src: str) -> list[str]:
-    """One line per key of ``changes`` / ``one_at_a_time`` / ``grid`` that names nothing."""
+def _key_problems(data: dict, base: Case, src: str) -> tuple[list[str], set[tuple[str, Any]]]:
+    """One line per key of ``changes`` / ``one_at_a_time`` / ``grid`` that names nothing,
+    and the (section, key) pairs of those keys."""
     from monorail_exu.config.vehicle import vehicle_data
 
-    problems = []
+    problems, bad = [], set()
     vehicle_raw = None
     for section in KEY_SECTIONS:
         mapping = data.get(section)
@@ -97,16 +98,16 @@ def _key_problems(data: dict, base: Case, src: str) -> list[str]:
             continue
         for key in mapping:
             where = f"{src}: {section}.{key}"
-            if not isinstance(key, str):
-                problems.append(f"{where}: not a dotted key (a {type(key).__name__})")
-                continue
             try:
+                if not isinstance(key, str):
+                    raise CaseError(f"{where}: not a dotted key (a {type(key).__name__})")
                 if vehicle_raw is None and key.startswith(("scale.", "overrides.")):
                     vehicle_raw, _ = vehicle_data(base.model.vehicle, base.folder, base.source)
                 check_key(key, base, where, vehicle_raw)
             except CaseError as exc:
                 problems += _lines(exc)
-    return problems
+                bad.add((section, key))
+    return problems, bad
 
 
 def load_study(path: str | Path) -> Study:
@@ -148,10 +149,18 @@ def load_study(path: str | Path) -> Study:
             base = _load_base(data["base"], path)
         except CaseError as exc:
             problems += _lines(exc)
+    bad_keys: set[tuple[str, Any]] = set()
     if base is not None:
-        problems += _key_problems(data, base, src)
-    if problems or spec is None or base is None:
+        key_problems, bad_keys = _key_problems(data, base, src)
+        problems += key_problems
+    if spec is None or base is None:
         raise CaseError("\n".join(problems))
+
+    def good(section: str) -> dict:
+        """A section without its keys that name nothing (the variants are still tried)."""
+        return {k: v for k, v in getattr(spec, section).items() if (section, k) not in bad_keys}
+
+    changes_ok, one_ok, grid_ok = good("changes"), good("one_at_a_time"), good("grid")
 
     speeds = [float(s) for s in (spec.speeds_kmh or base.run.speeds_kmh)]
     raw = base.to_dict()
@@ -164,15 +173,17 @@ def load_study(path: str | Path) -> Study:
     # the common changes alone: their problems reported once, as changes.<key>
     common: list[str] = []
     try:
-        build_variant(raw, spec.changes, {}, src, base.folder, None)
+        build_variant(raw, changes_ok, {}, src, base.folder, None)
     except CaseError as exc:
         common = _lines(exc)
         add(common)
-    plans = plan_variants(spec.one_at_a_time, spec.grid)
+    # with the common changes refused, the variants are tried without them: their own problems show
+    applied = {} if common else changes_ok
+    plans = plan_variants(one_ok, grid_ok)
     cases, variants = [], []
     for (_, group, changes), label in zip(plans, unique_labels([p[0] for p in plans])):
         try:
-            case = build_variant(raw, spec.changes, changes, src, base.folder, label)
+            case = build_variant(raw, applied, changes, src, base.folder, label)
         except CaseError as exc:
             marker = f"{src}: variant '{label}': "  # a problem of the common changes, already told
             add([line for line in _lines(exc)

@@ -60,6 +60,7 @@ def check_key(key: str, base: Case, where: str, vehicle_raw: dict | None = None)
     if parts[0] == "format":
         raise CaseError(f"{where}: the format of the base case cannot be changed")
     check_case_key(key, where)
+    apply_changes(base.to_dict(), {key: None}, {key: where})  # its list indices exist in the base case
 
 
 def value_of(case: Case, key: str) -> Any:
