@@ -25,6 +25,7 @@ from monorail_exu.studies.work import TaskError, run_task
 
 log = logging.getLogger(__name__)
 
+
 def _init_worker(parent_pid: int | None = None) -> None:
     """Set up a pool worker: ignore Ctrl-C (the main process stops the pool), and end
     when the main process dies (killed: no orphaned workers)."""

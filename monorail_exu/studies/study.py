@@ -131,7 +131,7 @@ class Study:
         return out
 
     def task_args(self, task: Task) -> tuple:
-        """The plain, picklable arguments of :func:`run_task` for one task."""
+        """The plain, picklable arguments of :func:`~monorail_exu.studies.work.run_task` for one task."""
         case = self.cases[task.variant]
         data = case.to_dict()
         data.setdefault("run", {})["speeds_kmh"] = [task.speed_kmh]
@@ -153,7 +153,7 @@ class Task:
     label : str
     speed_kmh : float
     key : str
-        Content hash, see :func:`task_key`; identical variants share a key.
+        Content hash, see :func:`~monorail_exu.studies.tasks.task_key`; identical variants share a key.
     """
 
     variant: int
