@@ -1,8 +1,9 @@
-"""Parameter studies (``format: monorail-study/1``): many variants of a case, many speeds.
+"""The study file (``format: monorail-study/1``): its schema, and :func:`load_study`, which validates it.
 
-A study file names a base case, dotted changes applied to every variant, the
-speeds, and the variants: keys varied ``one_at_a_time`` (each alone, the others at
-the base value) and/or a full-factorial ``grid``::
+A study runs many variants of a case at many speeds. A study file names a base
+case, dotted changes applied to every variant, the speeds, and the variants: keys
+varied ``one_at_a_time`` (each alone, the others at the base value) and/or a
+full-factorial ``grid``::
 
     format: monorail-study/1
     name: fig14_scaling            # optional, default: the file stem
