@@ -103,8 +103,8 @@ def build_parser() -> argparse.ArgumentParser:
 
     from monorail_exu.cli.diagnose import add_diagnose_parser
     from monorail_exu.cli.reproduce import add_reproduce_parser
+    from monorail_exu.cli.study import add_study_parser
     from monorail_exu.diagnosis.synth import add_synth_parser
-    from monorail_exu.studies.study import add_study_parser
 
     add_study_parser(sub)
     add_diagnose_parser(sub)
