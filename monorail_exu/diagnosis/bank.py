@@ -17,15 +17,19 @@ import numpy as np
 from monorail_exu.config.case import Case
 from monorail_exu.config.schema import validate_model
 from monorail_exu.config.vehicle import Vehicle, apply_overrides, apply_scale, vehicle_data
+from monorail_exu.diagnosis.lines import span_basis
 from monorail_exu.diagnosis.records import Record
 from monorail_exu.diagnosis.spectra import (
     KERNEL_HALF_WIDTH_HZ,
     VehicleSystem,
     WelchGrid,
+    line_kernel,
     quadrature,
     smear_matrix,
     track_response_psd,
 )
+from monorail_exu.diagnosis.transient import transient_psd
+from monorail_exu.inputs.wheels import resolve_harmonics
 
 log = logging.getLogger(__name__)
 
@@ -192,7 +196,6 @@ class ModelBank:
 
         return self._tables.get_or(key, make)
 
-
     # the baseline's own deterministic features ------------------------------------------
     def has_fixed_content(self) -> bool:
         """Whether the baseline case carries wheel out-of-round, a beam span or defects."""
@@ -213,11 +216,6 @@ class ModelBank:
         key = (variant_key(changes), record.name, record.t0_s)
 
         def make():
-            from monorail_exu.diagnosis.lines import span_basis
-            from monorail_exu.diagnosis.spectra import line_kernel
-            from monorail_exu.diagnosis.transient import transient_psd
-            from monorail_exu.inputs.wheels import resolve_harmonics
-
             case = self.case(changes)
             system = self.system(changes, record.speed_kmh)
             out = np.zeros((len(record.channels), record.grid.band_hz.size))
@@ -240,18 +238,3 @@ class ModelBank:
             return out
 
         return self._fixed.get_or(key, make)
-
-
-def interpolate_table(table, frequency_hz) -> np.ndarray:
-    """Linear interpolation of a complex table ``(f, H (n_f, n_ch))`` at frequencies, (n, n_ch);
-    zero outside the table."""
-    f, H = table
-    q = np.asarray(frequency_hz, dtype=float).ravel()
-    out = np.zeros((q.size, H.shape[1]), dtype=complex)
-    inside = (q >= f[0]) & (q <= f[-1])
-    if inside.any():
-        x = (q[inside] - f[0]) / (f[1] - f[0])
-        i = np.minimum(np.floor(x).astype(int), f.size - 2)
-        w = (x - i)[:, None]
-        out[inside] = (1 - w) * H[i] + w * H[i + 1]
-    return out

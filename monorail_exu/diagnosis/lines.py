@@ -26,12 +26,17 @@ sag shape (peak amplitude per mm of sag).
 """
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
 
-from monorail_exu.diagnosis.bank import ModelBank, interpolate_table
 from monorail_exu.diagnosis.records import Record
 from monorail_exu.diagnosis.spectra import BAND_HZ, KERNEL_HALF_WIDTH_HZ, line_kernel
+from monorail_exu.diagnosis.tables import interpolate_table
 from monorail_exu.inputs.beam import span_sag
+
+if TYPE_CHECKING:  # bank.py builds on these kernels
+    from monorail_exu.diagnosis.bank import ModelBank
 
 PATTERNS = ("bounce", "pitch", "roll", "warp")
 BOGIES = ("front", "rear")

@@ -21,13 +21,18 @@ Processing: Detection Theory*, 1998, ch. 4 and 5).
 """
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
 from scipy import signal
 
-from monorail_exu.diagnosis.bank import ModelBank, interpolate_table
 from monorail_exu.diagnosis.records import Record
 from monorail_exu.diagnosis.spectra import BAND_HZ
+from monorail_exu.diagnosis.tables import interpolate_table
 from monorail_exu.inputs.beam import local_dip
+
+if TYPE_CHECKING:  # bank.py builds on these kernels
+    from monorail_exu.diagnosis.bank import ModelBank
 
 #: Padding on either side of the record for the response to decay, s.
 PAD_S = 8.0
