@@ -102,7 +102,7 @@ def build_parser() -> argparse.ArgumentParser:
     sc.set_defaults(func=cmd_schema)
 
     from monorail_exu.cli.diagnose import add_diagnose_parser
-    from monorail_exu.diagnosis.synth import add_synth_parser
+    from monorail_exu.cli.synth import add_synth_parser
     from monorail_exu.paper.reproduce import add_reproduce_parser
     from monorail_exu.studies.study import add_study_parser
 

@@ -7,7 +7,7 @@ of the catalogue on part of the runs and judges them on the others by the gap me
 ``psd_excess_db``; see ``docs/diagnosis-output.md`` for the output contract.
 """
 from monorail_exu.diagnosis.diagnose import Diagnosis, HypothesisResult, diagnose
-from monorail_exu.diagnosis.hypotheses import EFFECTS
+from monorail_exu.diagnosis.effects import EFFECTS
 
 __all__ = ["Diagnosis", "EFFECTS", "HypothesisResult", "diagnose", "write_diagnosis"]
 

@@ -118,7 +118,7 @@ class ModelBank:
             if head == "overrides":
                 overrides[rest] = v
             else:
-                scale[rest] = scale.get(rest, 1.0) * float(v)
+                scale[rest] = float(v)
         data = apply_scale(apply_overrides(self._vehicle_raw, overrides, base.source), scale, base.source)
         case = copy.copy(base)
         case.vehicle = validate_model(Vehicle, data, f"{base.source} (variant)")

@@ -15,7 +15,9 @@ Welch PSD is one realisation (as random as the measurement), so what is reported
 gap to the linear model (a consistency check of the linear path, expected about as large
 as the metric's floor), not a replacement of the verdict's figure.
 
-Wheel runouts: the fitted complex pattern amplitudes of each bogie (bounce = in-phase
+The effect is put on the case by its catalogue function (:mod:`.effects`), on the
+baseline without its random part and without its own deterministic features (those stay
+in the linear model). Wheel runouts: the fitted complex pattern amplitudes of each bogie (bounce = in-phase
 equivalent, pitch, roll, warp) give every tyre its complex runout ``u_j = sum_p E_p
 s_pj``.
 """
@@ -27,6 +29,7 @@ import math
 import numpy as np
 
 from monorail_exu.config.case import Case
+from monorail_exu.diagnosis.effects import beam_span, local_defect, wheel
 from monorail_exu.diagnosis.gap import gap_db
 from monorail_exu.diagnosis.lines import BOGIES, pattern_vectors
 from monorail_exu.diagnosis.locate import Nuisance
@@ -40,18 +43,18 @@ log = logging.getLogger(__name__)
 RUN_IN_S = 5.0
 
 
-def _case_for(diagnosis, changes: dict) -> Case:
-    base = diagnosis.bank.base_case
-    return base.with_overrides(changes)
+#: Changes that leave a baseline's random part and its own deterministic features out of
+#: a confirmation simulation (those stay in the linear model).
+BARE = {"track.scale": 0.0, "wheels.out_of_round": [], "track.beam_span": None, "track.local_defects": []}
 
 
-def _wheel_changes(diagnosis, fit) -> dict:
-    """Case changes that put the fitted runouts (per tyre) and worn radii on the wheels."""
+def _wheel_runouts(diagnosis, fit) -> tuple[list[dict], dict]:
+    """The fitted runouts per tyre and the radius offsets of the fitted circumferences."""
     detail = fit.detail
     E_all = np.array([complex(re, im) for re, im in detail["amplitudes_m"]])
     order = int(detail["order"])
     system = diagnosis.bank.system(None, diagnosis.runs[0].speed_kmh)
-    defects, offsets = [], {}
+    runouts, offsets = [], {}
     for k, b in enumerate(BOGIES):
         S = pattern_vectors(system, b)                           # (4, n_tyres)
         u = E_all[4 * k:4 * k + 4] @ S
@@ -63,12 +66,27 @@ def _wheel_changes(diagnosis, fit) -> dict:
             if name.split("_")[1] != b:
                 continue
             if abs(u[i]) > 1e-9:
-                defects.append({"tyres": name, "order": order, "amplitude_mm": float(abs(u[i]) * 1e3),
+                runouts.append({"tyres": name, "order": order, "amplitude_mm": float(abs(u[i]) * 1e3),
                                 "phase": float(np.angle(u[i]))})
             if abs(dr_mm) > 1e-3:
                 offsets[name] = float(dr_mm)
-    return {"wheels.out_of_round": defects, "wheels.radius_offset_mm": offsets,
-            "wheels.method": "equivalent_irregularity"}
+    return runouts, offsets
+
+
+def _effect_case(diagnosis, fit, record: Record) -> Case:
+    """The baseline vehicle on a smooth track with the verdict's deterministic effect."""
+    bare = diagnosis.bank.base_case.with_overrides(BARE)
+    d = fit.detail
+    if fit.effect in ("wheel_oor", "wheel_polygon"):
+        changes = wheel.changes(bare, *_wheel_runouts(diagnosis, fit))
+        changes["wheels.method"] = "equivalent_irregularity"
+    elif fit.effect == "beam_span":
+        changes = beam_span.changes(bare, d["span_m"], d["amplitude_m"] * 1e3)
+    else:
+        x0 = record.position_origin_m - record.t0_s * record.speed - record.speed * RUN_IN_S
+        changes = local_defect.changes(bare, d["position_m"], d["depth_m"] * 1e3, d["length_m"])
+        changes["track.start_position_m"] = float(x0)
+    return bare.with_overrides(changes)
 
 
 def _run_changes(record: Record, duration_s: float) -> dict:
@@ -109,22 +127,9 @@ def confirm_in_time_domain(diagnosis) -> dict:
     bank = diagnosis.bank
     nuis: Nuisance = fit.nuisance
     if fit.effect in ("wheel_oor", "wheel_polygon", "beam_span", "local_defect"):
-        changes = {"track.scale": 0.0}
-        if fit.effect in ("wheel_oor", "wheel_polygon"):
-            changes.update(_wheel_changes(diagnosis, fit))
-        elif fit.effect == "beam_span":
-            changes["track.beam_span"] = {"span_m": float(fit.detail["span_m"]),
-                                          "amplitude_mm": float(fit.detail["amplitude_m"] * 1e3)}
         items_lin, items_td = [], []
         for r in holdout:
-            ch = dict(changes)
-            if fit.effect == "local_defect":
-                x0 = r.position_origin_m - r.t0_s * r.speed - r.speed * RUN_IN_S
-                ch["track.local_defects"] = [{"position_m": float(fit.detail["position_m"]),
-                                              "depth_mm": float(fit.detail["depth_m"] * 1e3),
-                                              "length_m": float(fit.detail["length_m"])}]
-                ch["track.start_position_m"] = float(x0)
-            case = _case_for(diagnosis, ch)
+            case = _effect_case(diagnosis, fit, r)
             det = _simulated_psd(case, r)
             base = (nuis.track_scale ** 2 * bank.track_band(None, r)[r.channel_index]
                     + nuis.noise[r.channel_index][:, None] + bank.fixed_content(None, r))
@@ -136,13 +141,10 @@ def confirm_in_time_domain(diagnosis) -> dict:
                 "gap_after_linear": round(gap_db(items_lin), 4),
                 "gap_after_time_domain": round(gap_db(items_td), 4)}
     # a changed vehicle: one realisation per hold-out speed against the linear model
-    changes = dict(fit.changes or {})
-    scale = bank.base_case.track.scale * nuis.track_scale
+    case = bank.base_case.with_overrides({**(fit.changes or {}),
+                                          "track.scale": float(bank.base_case.track.scale * nuis.track_scale)})
     items = []
     for r in holdout:
-        ch = dict(changes)
-        ch["track.scale"] = float(scale)
-        case = _case_for(diagnosis, ch)
         sim = _simulated_psd(case, r)
         model = fit.model(bank, r) - nuis.noise[r.channel_index][:, None]
         items.append((np.maximum(sim, 1e-300), np.maximum(model, 1e-300), r.n_segments))

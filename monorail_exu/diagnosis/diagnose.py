@@ -9,7 +9,7 @@
 2. Characterise. Speed dependence of the strongest peak, stationarity, transmission
    paths (:mod:`.characterise`).
 3. Explain. Every effect of the catalogue added to the baseline and fitted on the FIT
-   records (:mod:`.hypotheses`).
+   records (:mod:`.effects`).
 4. Judge. The gap metric on the HOLD-OUT records: the verdict is the effect that
    shrinks it most, or ``none`` when nothing beats the noise: the hold-out gap of the
    baseline is below :data:`NONE_GAP_DB`, or the best effect leaves more than
@@ -35,7 +35,8 @@ from monorail_exu.config.case import Case, load_case
 from monorail_exu.config.vehicle import load_vehicle
 from monorail_exu.diagnosis.bank import ModelBank
 from monorail_exu.diagnosis.characterise import Characterisation, characterise
-from monorail_exu.diagnosis.hypotheses import EFFECTS, FITTERS, Context, Fit, baseline_circumference
+from monorail_exu.diagnosis.effects import CATALOGUE, EFFECTS, FITTERS
+from monorail_exu.diagnosis.fitting import Context, Fit, baseline_circumference
 from monorail_exu.diagnosis.locate import Peak, base_model, candidate_exclusions, find_peaks, fit_nuisance
 from monorail_exu.diagnosis.records import Record, build_records, check_lengths
 from monorail_exu.errors import CaseError, MeasurementError
@@ -193,29 +194,15 @@ class Diagnosis:
         return json.dumps(self.to_dict(), indent=indent)
 
 
-#: The parameters docs/diagnosis-output.md defines for each effect (the JSON contract);
-#: everything else a fit finds (the rolling circumference, a defect's length) goes
-#: to the top-level ``details`` of diagnosis.json.
-CONTRACT_PARAMETERS = {
-    "none": (),
-    "wheel_oor": ("eccentricity_mm", "bogie"),
-    "wheel_polygon": ("order", "amplitude_mm", "bogie"),
-    "beam_span": ("span_m",),
-    "carbody_flexible_mode": ("frequency_hz", "damping_ratio", "modal_mass_kg"),
-    "parameter_mismatch": ("parameter", "factor"),
-    "local_defect": ("position_m",),
-}
-
-
 def contract_parameters(effect: str, parameters: dict) -> dict:
     """The parameters of an effect as the output contract names them."""
-    keys = CONTRACT_PARAMETERS.get(effect, ())
+    keys = CATALOGUE[effect].reported if effect in CATALOGUE else ()
     return {k: v for k, v in _plain(parameters).items() if k in keys}
 
 
 def extra_parameters(effect: str, parameters: dict) -> dict:
     """What a fit found beyond the contract's parameters."""
-    keys = CONTRACT_PARAMETERS.get(effect, ())
+    keys = CATALOGUE[effect].reported if effect in CATALOGUE else ()
     return {k: v for k, v in _plain(parameters).items() if k not in keys}
 
 

@@ -27,24 +27,13 @@ of one run (so a run's noise does not depend on which other runs are made).
 The truth (:attr:`SynthResult.truth`) is never written into the data set; the
 command line writes it only to an explicit ``--truth FILE`` outside the data set.
 
-Wheel out-of-round phases
--------------------------
-The catalogue reports a bogie's runout as its **in-phase equivalent**
-``|sum_j e_j exp(i phi_j)| / n`` over the bogie's n driving tyres. By default every
-affected tyre gets its own angular phase ``phi_j``, uniform in [0, 2 pi) and
-independent of the others (also between the axles); ``in_phase`` sets them all to 0.
-The phases are drawn first; then the per-tyre amplitude e (the same for the affected
-tyres of one bogie) is chosen so that the bogie's in-phase equivalent is exactly the
-requested value: ``e = requested * n / |sum_j exp(i phi_j)|``. If the phases of a
-bogie nearly cancel (``|mean_j exp(i phi_j)| < 0.3`` over its affected tyres), the
-phases are redrawn from the next stream ``(2, k + 1)`` so that e stays physical (at
-most 1 / 0.3 times the requested value for four affected tyres). With ``axle`` 1 or
-2 only that axle's two tyres carry the runout, n is still 4, so e is about twice the
-requested value.
+Wheel out-of-round phases: see :func:`monorail_exu.diagnosis.effects.wheel.layout` (the
+in-phase equivalent of each affected bogie is exactly the requested value). Each effect
+is put on the case by its catalogue function (:mod:`monorail_exu.diagnosis.effects`),
+the same that the diagnosis uses.
 """
 from __future__ import annotations
 
-import argparse
 import copy
 import difflib
 import logging
@@ -58,6 +47,8 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 import yaml
 
+from monorail_exu.diagnosis.effects import beam_span, flexible_mode, get_effect, local_defect, mismatch, wheel
+from monorail_exu.diagnosis.effects.base import flag, is_finite_number
 from monorail_exu.errors import CaseError
 from monorail_exu.response import Response
 
@@ -68,14 +59,11 @@ log = logging.getLogger(__name__)
 
 __all__ = [
     "DESCRIPTION",
-    "EFFECTS",
     "NOISE_DENSITY",
     "SCATTER_KEYS",
     "TRUTH_FORMAT",
     "SynthResult",
-    "add_synth_parser",
     "base_case_dict",
-    "synth_command",
     "synthesize",
 ]
 
@@ -83,20 +71,6 @@ __all__ = [
 DESCRIPTION = "synthetic field test (monorail-exu synth)"
 #: ``format`` key of the truth file.
 TRUTH_FORMAT = "monorail-synth-truth/1"
-
-#: Effects and their parameters with defaults; ``REQUIRED`` marks a parameter without
-#: one. Parameter names are those of docs/diagnosis-output.md, plus the details of how
-#: a wheel effect is laid out (``axle``, ``in_phase``) and of a local defect.
-REQUIRED = object()
-EFFECTS: dict[str, dict[str, Any]] = {
-    "none": {},
-    "wheel_oor": {"eccentricity_mm": 3.0, "bogie": "both", "axle": "all", "in_phase": False},
-    "wheel_polygon": {"order": REQUIRED, "amplitude_mm": 0.5, "bogie": "both", "axle": "all", "in_phase": False},
-    "beam_span": {"span_m": 22.0, "amplitude_mm": 2.0},
-    "carbody_flexible_mode": {"frequency_hz": 9.0, "damping_ratio": 0.02, "modal_mass_kg": None},
-    "parameter_mismatch": {"parameter": REQUIRED, "factor": REQUIRED},
-    "local_defect": {"position_m": REQUIRED, "depth_mm": 3.0, "length_m": 1.0},
-}
 
 #: Vehicle keys that get the random scatter (dotted, as in the vehicle file).
 SCATTER_KEYS = (
@@ -113,10 +87,7 @@ NOISE_DENSITY = {"carbody": 2e-5, "bogie": 2e-4}
 
 #: Track amplitude factor range drawn when ``track_scale`` is not given.
 TRACK_SCALE_RANGE = (0.7, 1.4)
-#: Smallest accepted |mean exp(i phi)| of a bogie's affected tyres before a redraw.
-MIN_PHASE_COHERENCE = 0.3
-
-_STREAM_TRACK, _STREAM_SCATTER, _STREAM_PHASES, _STREAM_NOISE = 0, 1, 2, 3
+_STREAM_TRACK, _STREAM_SCATTER, _STREAM_NOISE = 0, 1, 3   # 2: the tyre phases (effects.wheel)
 _ALL_CHANNELS = tuple(f"{s}_{a}" for s in ("carbody_front", "carbody_rear", "carbody_centre",
                                              "bogie_front", "bogie_rear") for a in "xyz")
 
@@ -167,114 +138,11 @@ def base_case_dict() -> dict:
 # ----------------------------------------------------------------------------
 
 
-def _flag(name: str) -> str:
-    return "--" + name.replace("_", "-")
-
-
-def _is_finite_number(value) -> bool:
-    return (not isinstance(value, (bool, np.bool_)) and isinstance(value, (int, float, np.integer, np.floating))
-            and math.isfinite(float(value)))
-
-
-def _number(effect: str, name: str, value) -> float:
-    """An effect parameter as a float; CaseError naming the effect and the flag."""
-    if not _is_finite_number(value):
-        raise CaseError(f"--effect {effect}: {_flag(name)} must be a finite number (got {value!r})")
-    return float(value)
-
-
 def _setting(name: str, value) -> float:
     """A run setting as a float; CaseError naming the flag."""
-    if not _is_finite_number(value):
-        raise CaseError(f"{_flag(name)}: must be a finite number (got {value!r})")
+    if not is_finite_number(value):
+        raise CaseError(f"{flag(name)}: must be a finite number (got {value!r})")
     return float(value)
-
-
-def _effect_parameters(effect: str, parameters: dict | None) -> dict:
-    """Validated parameters of an effect, defaults filled in (no vehicle checks)."""
-    if effect not in EFFECTS:
-        hint = difflib.get_close_matches(str(effect), list(EFFECTS), n=1)
-        raise CaseError(f"--effect {effect}: unknown effect"
-                        + (f" (did you mean '{hint[0]}'?)" if hint else "")
-                        + f"; the catalogue: {', '.join(EFFECTS)}")
-    given = {k: v for k, v in (parameters or {}).items() if v is not None}
-    spec = EFFECTS[effect]
-    for key in given:
-        if key not in spec:
-            known = ", ".join(_flag(k) for k in spec) or "none"
-            raise CaseError(f"--effect {effect}: {_flag(key)} does not apply (its parameters: {known})")
-    p = {}
-    for key, default in spec.items():
-        if key in given:
-            p[key] = given[key]
-        elif default is REQUIRED:
-            raise CaseError(f"--effect {effect}: {_flag(key)} is required")
-        elif default is not None:
-            p[key] = default
-
-    def positive(key):
-        p[key] = _number(effect, key, p[key])
-        if not p[key] > 0:
-            raise CaseError(f"--effect {effect}: {_flag(key)} must be > 0 (got {p[key]:g})")
-
-    if effect in ("wheel_oor", "wheel_polygon"):
-        if effect == "wheel_polygon":
-            order = _number(effect, "order", p["order"])
-            if order != int(order) or order < 2:
-                raise CaseError(f"--effect {effect}: --order must be an integer >= 2 (got {order:g})")
-            p["order"] = int(order)
-        positive("eccentricity_mm" if effect == "wheel_oor" else "amplitude_mm")
-        if p["bogie"] not in ("front", "rear", "both"):
-            raise CaseError(f"--effect {effect}: --bogie must be front, rear or both (got {p['bogie']!r})")
-        axle = str(p["axle"]).strip()
-        if axle not in ("all", "1", "2"):
-            raise CaseError(f"--effect {effect}: --axle must be all, 1 or 2 (got {p['axle']!r})")
-        p["axle"] = axle
-        if not isinstance(p["in_phase"], (bool, np.bool_)):
-            raise CaseError(f"--effect {effect}: --in-phase must be true or false (got {p['in_phase']!r})")
-        p["in_phase"] = bool(p["in_phase"])
-    elif effect == "beam_span":
-        positive("span_m")
-        positive("amplitude_mm")
-    elif effect == "carbody_flexible_mode":
-        positive("frequency_hz")
-        p["damping_ratio"] = _number(effect, "damping_ratio", p["damping_ratio"])
-        if not 0.0 <= p["damping_ratio"] < 1.0:
-            raise CaseError(f"--effect {effect}: --damping-ratio must be in [0, 1) (got {p['damping_ratio']:g})")
-        if "modal_mass_kg" in p:
-            positive("modal_mass_kg")
-    elif effect == "parameter_mismatch":
-        if not isinstance(p["parameter"], str) or not p["parameter"].strip():
-            raise CaseError(f"--effect {effect}: --parameter must be a dotted vehicle key, "
-                            "e.g. air_spring.vertical_stiffness")
-        p["parameter"] = p["parameter"].strip()
-        positive("factor")
-    elif effect == "local_defect":
-        p["position_m"] = _number(effect, "position_m", p["position_m"])
-        p["depth_mm"] = _number(effect, "depth_mm", p["depth_mm"])
-        if p["depth_mm"] == 0 or abs(p["depth_mm"]) > 50:
-            raise CaseError(f"--effect {effect}: --depth-mm must be non-zero and at most 50 mm "
-                            f"in size (got {p['depth_mm']:g}; negative: a bump)")
-        positive("length_m")
-    return p
-
-
-def _check_vehicle_key(key: str, vehicle_raw: dict) -> None:
-    """Refuse a ``parameter_mismatch`` key that is not a numeric vehicle parameter."""
-    node: Any = vehicle_raw
-    parts = key.split(".")
-    for i, part in enumerate(parts):
-        if not isinstance(node, dict) or part not in node:
-            options = [str(k) for k in node] if isinstance(node, dict) else []
-            hint = difflib.get_close_matches(part, options, n=1)
-            raise CaseError(f"--effect parameter_mismatch: --parameter {key}: unknown vehicle key '{part}'"
-                            + (f" (did you mean '{'.'.join(parts[:i] + [hint[0]])}'?)" if hint else ""))
-        node = node[part]
-    numeric = (isinstance(node, (int, float)) and not isinstance(node, bool)) or (
-        isinstance(node, list) and node and all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in node))
-    if not numeric:
-        raise CaseError(f"--effect parameter_mismatch: --parameter {key}: not a numeric vehicle parameter "
-                        f"(value {node!r})")
 
 
 def _base_data(base_case) -> tuple[dict, Path | None]:
@@ -347,48 +215,6 @@ def _noise_densities(noise_density, names: list[str]) -> dict[str, float]:
         for n in targets:
             out[n] = float(value)
     return out
-
-
-def _wheel_layout(effect: str, p: dict, names: list[str], seed: int) -> tuple[list[dict], dict]:
-    """Per-tyre out-of-round entries (numeric phases) and the truth details.
-
-    The phases are drawn first (stream ``(2, k)``), then the amplitude of each
-    bogie's affected tyres is scaled so that its in-phase equivalent is exactly the
-    requested value (see the module docstring).
-    """
-    target = p["eccentricity_mm"] if effect == "wheel_oor" else p["amplitude_mm"]
-    order = 1 if effect == "wheel_oor" else p["order"]
-    present = sorted({n.split("_")[1] for n in names}, key=["front", "rear"].index)
-    bogies = present if p["bogie"] == "both" else [p["bogie"]]
-    for b in bogies:
-        if b not in present:
-            raise CaseError(f"--effect {effect}: --bogie {b}: the vehicle has no {b} bogie")
-    axles = ("1", "2") if p["axle"] == "all" else (p["axle"],)
-    affected = {b: [n for n in names if n.startswith(f"driving_{b}_") and n.split("_")[2] in axles] for b in bogies}
-    n_bogie = {b: sum(1 for n in names if n.startswith(f"driving_{b}_")) for b in bogies}
-    draws = 0
-    if p["in_phase"]:
-        phases = {n: 0.0 for n in names}
-    else:
-        for k in range(1000):
-            rng = _rng(seed, _STREAM_PHASES, k)
-            phases = {n: float(rng.uniform(0.0, 2 * np.pi)) for n in names}   # every tyre, fixed order
-            draws = k + 1
-            if all(abs(np.mean([np.exp(1j * phases[n]) for n in affected[b]])) >= MIN_PHASE_COHERENCE
-                   for b in bogies):
-                break
-        else:  # pragma: no cover - probability ~0
-            raise CaseError(f"--effect {effect}: no phase draw with |mean exp(i phi)| >= {MIN_PHASE_COHERENCE}")
-    entries = []
-    amplitude = {}
-    for b in bogies:
-        total = abs(sum(np.exp(1j * phases[n]) for n in affected[b]))
-        amplitude[b] = float(target * n_bogie[b] / total)
-        for n in affected[b]:
-            entries.append({"tyres": n, "order": order, "amplitude_mm": amplitude[b], "phase": phases[n]})
-    details = {"order": order, "axle": p["axle"], "in_phase": p["in_phase"], "phase_draws": draws,
-               "tyres": {e["tyres"]: {"amplitude_mm": e["amplitude_mm"], "phase_rad": e["phase"]} for e in entries}}
-    return entries, details
 
 
 # ----------------------------------------------------------------------------
@@ -486,7 +312,7 @@ def synthesize(effect: str, parameters: dict | None = None, speeds_kmh=(40, 50, 
     from monorail_exu.config.vehicle import vehicle_data
     from monorail_exu.model.layout import tyre_layout
 
-    p = _effect_parameters(effect, parameters)
+    p = get_effect(effect).with_defaults(parameters)
 
     # -- run settings -------------------------------------------------------------
     speeds = [_setting("speeds", v) for v in (list(speeds_kmh) if speeds_kmh is not None else [])]
@@ -525,7 +351,7 @@ def synthesize(effect: str, parameters: dict | None = None, speeds_kmh=(40, 50, 
             raise CaseError(f"--speeds: {v:g} km/h is outside the vehicle's range {lo:g}-{hi:g} km/h")
     if effect == "parameter_mismatch":
         raw, _ = vehicle_data(base.model.vehicle, base.folder, "base case")
-        _check_vehicle_key(p["parameter"], raw)
+        mismatch.check_vehicle_key(p["parameter"], raw)
     driving = [t.name for t in tyre_layout(base.vehicle) if t.kind == "driving"]
 
     # -- unkindness ---------------------------------------------------------------
@@ -552,25 +378,22 @@ def synthesize(effect: str, parameters: dict | None = None, speeds_kmh=(40, 50, 
     scale = dict(data.get("scale") or {})
     for k, f in factors.items():
         scale[k] = float(scale.get(k, 1.0)) * f
-    overrides = dict(data.get("overrides") or {})
-    wheels = dict(data.get("wheels") or {})
+    if scale:
+        data["scale"] = scale
+    case = Case.from_dict(data, "synth", folder)
+
     details: dict[str, Any] = {}
     worn_tyres = driving
-
     if effect in ("wheel_oor", "wheel_polygon"):
-        entries, details = _wheel_layout(effect, p, driving, seed)
-        wheels["out_of_round"] = list(wheels.get("out_of_round") or []) + entries
-        worn_tyres = [e["tyres"] for e in entries]
+        runouts, details = wheel.layout(effect, p, driving, seed)
+        changes = wheel.changes(case, runouts)
+        worn_tyres = [e["tyres"] for e in runouts]
     elif effect == "beam_span":
-        track["beam_span"] = {"span_m": p["span_m"], "amplitude_mm": p["amplitude_mm"]}
+        changes = beam_span.changes(case, p["span_m"], p["amplitude_mm"])
     elif effect == "carbody_flexible_mode":
-        overrides["car_body.bending.enabled"] = True
-        overrides["car_body.bending.frequency_hz"] = p["frequency_hz"]
-        overrides["car_body.bending.damping_ratio"] = p["damping_ratio"]
-        if "modal_mass_kg" in p:
-            overrides["car_body.bending.modal_mass"] = p["modal_mass_kg"]
+        changes = flexible_mode.changes(case, p["frequency_hz"], p["damping_ratio"], p.get("modal_mass_kg"))
     elif effect == "parameter_mismatch":
-        scale[p["parameter"]] = float(scale.get(p["parameter"], 1.0)) * p["factor"]
+        changes = mismatch.changes(case, p["parameter"], p["factor"])
     elif effect == "local_defect":
         x0 = base.track.start_position_m
         spans = [(v, x0 + v / 3.6 * base.run.run_in_s, x0 + v / 3.6 * (base.run.run_in_s + duration_s))
@@ -580,21 +403,13 @@ def synthesize(effect: str, parameters: dict | None = None, speeds_kmh=(40, 50, 
             ranges = ", ".join(f"{v:g} km/h: {a:.1f}-{b:.1f} m" for v, a, b in spans)
             raise CaseError(f"--effect local_defect: --position-m {p['position_m']:g} m is outside the recorded "
                             f"track of every run ({ranges})")
-        track["local_defects"] = list(track.get("local_defects") or []) + [
-            {"position_m": p["position_m"], "depth_mm": p["depth_mm"], "length_m": p["length_m"]}]
+        changes = local_defect.changes(case, p["position_m"], p["depth_mm"], p["length_m"])
         details = {"runs_with_defect": [f"run_{v:g}kmh.csv" for v in inside]}
+    else:
+        changes = {}
     if worn_mm > 0:
-        offsets = dict(wheels.get("radius_offset_mm") or {})
-        for n in worn_tyres:
-            offsets[n] = float(offsets.get(n, 0.0)) - worn_mm
-        wheels["radius_offset_mm"] = offsets
-    if scale:
-        data["scale"] = scale
-    if overrides:
-        data["overrides"] = overrides
-    if wheels:
-        data["wheels"] = wheels
-    case = Case.from_dict(data, "synth", folder)
+        changes.update(wheel.changes(case, [], {n: -worn_mm for n in worn_tyres}))
+    case = case.with_overrides(changes)
 
     if out is not None:
         from monorail_exu.files.results import check_target
@@ -636,26 +451,11 @@ def synthesize(effect: str, parameters: dict | None = None, speeds_kmh=(40, 50, 
         bar.close()
 
     # -- truth --------------------------------------------------------------------------
-    truth_params: dict[str, Any]
     if effect in ("wheel_oor", "wheel_polygon"):
-        from monorail_exu.inputs.wheels import in_phase_equivalent, resolve_harmonics
-
-        harmonics = resolve_harmonics(case.wheels, driving)
-        eq = in_phase_equivalent(harmonics, driving, details["order"])
-        bogies = ["front", "rear"] if p["bogie"] == "both" else [p["bogie"]]
-        bogies = [b for b in bogies if any(n.startswith(f"driving_{b}_") for n in driving)]
-        value = float(np.mean([eq[b] * 1e3 for b in bogies]))
-        details["in_phase_equivalent_mm"] = {b: eq[b] * 1e3 for b in bogies}
-        if effect == "wheel_oor":
-            truth_params = {"eccentricity_mm": value, "bogie": p["bogie"]}
-        else:
-            truth_params = {"order": p["order"], "amplitude_mm": value, "bogie": p["bogie"]}
+        truth_params = wheel.truth(case, p, details, driving)
     elif effect == "carbody_flexible_mode":
-        from monorail_exu.model.bending import modal_mass
-
-        cb = case.vehicle.car_body
         truth_params = {"frequency_hz": p["frequency_hz"], "damping_ratio": p["damping_ratio"],
-                        "modal_mass_kg": float(cb.bending.modal_mass or modal_mass(cb.mass, cb.length))}
+                        "modal_mass_kg": flexible_mode.modal_mass_of(case)}
     else:
         truth_params = {k: v for k, v in p.items()}
     truth = {
@@ -698,136 +498,3 @@ def write_truth(path, truth: dict) -> Path:
         Path(tmp).unlink(missing_ok=True)
         raise
     return path
-
-
-# ----------------------------------------------------------------------------
-# Command line
-# ----------------------------------------------------------------------------
-
-_PARAMETER_FLAGS = {
-    "eccentricity_mm": "wheel_oor: in-phase equivalent eccentricity, mm (default 3)",
-    "amplitude_mm": "wheel_polygon: in-phase equivalent amplitude, mm (default 0.5); "
-                    "beam_span: mid-span sag, mm (default 2)",
-    "order": "wheel_polygon: harmonic order n >= 2 (required)",
-    "bogie": "wheel effects: front, rear or both (default)",
-    "axle": "wheel effects: all (default), 1 (leading) or 2",
-    "span_m": "beam_span: distance between piers, m (default 22)",
-    "frequency_hz": "carbody_flexible_mode: natural frequency, Hz (default 9)",
-    "damping_ratio": "carbody_flexible_mode: damping ratio (default 0.02)",
-    "modal_mass_kg": "carbody_flexible_mode: modal mass, kg (default: a quarter of the car-body mass)",
-    "parameter": "parameter_mismatch: dotted vehicle key, e.g. air_spring.vertical_stiffness (required)",
-    "factor": "parameter_mismatch: true value over baseline value (required)",
-    "position_m": "local_defect: track position of its centre, m (required)",
-    "depth_mm": "local_defect: depth, mm (default 3; negative: a bump)",
-    "length_m": "local_defect: length, m (default 1)",
-}
-_TEXT_FLAGS = ("bogie", "axle", "parameter")
-
-
-def add_synth_parser(subparsers) -> argparse.ArgumentParser:
-    """Add the ``synth`` sub-command to the ``monorail-exu`` parser's subparsers."""
-    s = subparsers.add_parser(
-        "synth", help="make a synthetic field test (measured data set) with one known effect",
-        description="Simulate the baseline car with one known effect plus realistic nuisances (own track "
-                    "seed and scale, parameter scatter, sensor noise) and write a monorail-measurement/1 "
-                    "data set. The truth is written only with --truth, outside the data set.")
-    s.add_argument("--effect", required=True, help=f"one of: {', '.join(EFFECTS)}")
-    g = s.add_argument_group("effect parameters")
-    for key, text in _PARAMETER_FLAGS.items():
-        g.add_argument(_flag(key), dest=key, metavar="TEXT" if key in _TEXT_FLAGS else "X", help=text)
-    g.add_argument("--in-phase", dest="in_phase", action="store_true", default=None,
-                   help="wheel effects: all tyres in phase (default: a random phase per tyre)")
-    s.add_argument("--speeds", default="40,50,60", help="comma-separated speeds, km/h (default 40,50,60)")
-    s.add_argument("--single-run", action="store_true", help="one run only, at the first of --speeds")
-    s.add_argument("--duration-s", default="30", help="recorded length per run, s (default 30, at least 10)")
-    s.add_argument("--sample-rate-hz", default="200", help="sampling rate, Hz (default 200)")
-    s.add_argument("--channels", help="comma-separated channel names, or 'carbody' (default: all)")
-    s.add_argument("--seed", default="0", help="seed of everything random (default 0)")
-    s.add_argument("--noise-density", metavar="X|KEY=X,...",
-                   help="sensor-noise density, (m/s^2)^2/Hz: one number, or e.g. carbody=2e-5,bogie=2e-4")
-    s.add_argument("--scatter", default="0.03", help="random parameter scatter, +- fraction (default 0.03)")
-    s.add_argument("--track-scale", help="track amplitude factor (default: random in 0.7-1.4)")
-    s.add_argument("--worn-mm", default="0", help="radius reduction of the worn tyres, mm (default 0)")
-    s.add_argument("--base-case", metavar="CASE", help="base case file (default: the built-in Chongqing baseline)")
-    s.add_argument("--truth", metavar="FILE", help="write the truth (YAML) here; never inside the data set")
-    s.add_argument("--out", required=True, metavar="DATASET", help="data-set folder to write")
-    s.add_argument("--force", action="store_true", help="replace a non-empty data-set folder (and truth file)")
-    s.add_argument("--quiet", action="store_true", help="no progress bar")
-    s.set_defaults(func=synth_command)
-    return s
-
-
-def _float_arg(flag: str, text: str) -> float:
-    try:
-        value = float(text)
-    except (TypeError, ValueError):
-        raise CaseError(f"{flag}: expected a number (got {text!r})") from None
-    if not math.isfinite(value):
-        raise CaseError(f"{flag}: expected a finite number (got {text!r})")
-    return value
-
-
-def _parse_noise(text: str | None):
-    if text is None:
-        return None
-    if "=" not in text:
-        return _float_arg("--noise-density", text)
-    out = {}
-    for item in text.split(","):
-        key, sep, value = item.partition("=")
-        if not sep or not key.strip():
-            raise CaseError(f"--noise-density: expected a number or KEY=X,... (got {text!r})")
-        out[key.strip()] = _float_arg("--noise-density", value)
-    return out
-
-
-def _inside(path: Path, folder: Path) -> bool:
-    path, folder = path.resolve(), folder.resolve()
-    return path == folder or folder in path.parents
-
-
-def synth_command(args) -> int:
-    """``monorail-exu synth``: parse the flags, call :func:`synthesize`, write the truth."""
-    parameters: dict[str, Any] = {}
-    for key in _PARAMETER_FLAGS:
-        value = getattr(args, key, None)
-        if value is not None:
-            parameters[key] = value if key in _TEXT_FLAGS else _float_arg(_flag(key), value)
-    if args.in_phase:
-        parameters["in_phase"] = True
-    try:
-        speeds = [float(v) for v in args.speeds.split(",") if v.strip()]
-    except ValueError:
-        raise CaseError(f"--speeds: expected comma-separated km/h, e.g. 40,50,60 (got {args.speeds!r})") from None
-    if args.single_run:
-        speeds = speeds[:1]
-    seed_text = str(args.seed).strip()
-    if not seed_text.isdigit():
-        raise CaseError(f"--seed: expected a non-negative integer (got {args.seed!r})")
-    out = Path(args.out)
-    truth_path = Path(args.truth) if args.truth else None
-    if truth_path is not None:
-        if _inside(truth_path, out):
-            raise CaseError(f"--truth {truth_path}: must not be inside the data set {out} "
-                            "(the diagnosis must not see it)")
-        if truth_path.is_dir():
-            raise CaseError(f"--truth {truth_path}: is a folder")
-        if truth_path.exists() and not args.force:
-            raise CaseError(f"--truth {truth_path}: exists (use --force to replace it)")
-    result = synthesize(
-        args.effect, parameters, speeds_kmh=speeds, out=out,
-        duration_s=_float_arg("--duration-s", args.duration_s),
-        sample_rate_hz=_float_arg("--sample-rate-hz", args.sample_rate_hz),
-        channels=args.channels, seed=int(seed_text), noise_density=_parse_noise(args.noise_density),
-        scatter=_float_arg("--scatter", args.scatter),
-        track_scale=None if args.track_scale is None else _float_arg("--track-scale", args.track_scale),
-        worn_mm=_float_arg("--worn-mm", args.worn_mm), base_case=args.base_case,
-        force=args.force, progress=not args.quiet)
-    for r in result.responses:
-        print(f"{r.speed_kmh:g} km/h: {r.duration_s:g} s at {r.sample_rate_hz:g} Hz, "
-              f"{len(r.channels)} channels, from track position {r.metadata['start_position_m']:.1f} m")
-    print(f"data set written to {result.measurement_folder}")
-    if truth_path is not None:
-        write_truth(truth_path, result.truth)
-        print(f"truth written to {truth_path}")
-    return 0

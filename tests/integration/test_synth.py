@@ -10,14 +10,9 @@ import pytest
 import yaml
 from scipy.signal import welch
 
-from monorail_exu.diagnosis.synth import (
-    DESCRIPTION,
-    SCATTER_KEYS,
-    _wheel_layout,
-    add_synth_parser,
-    base_case_dict,
-    synthesize,
-)
+from monorail_exu.cli.synth import add_synth_parser
+from monorail_exu.diagnosis.effects.wheel import layout as wheel_layout
+from monorail_exu.diagnosis.synth import DESCRIPTION, SCATTER_KEYS, base_case_dict, synthesize
 from monorail_exu.errors import CaseError
 from monorail_exu.files.measurement import read_measurement
 from monorail_exu.inputs.wheels import in_phase_equivalent, resolve_harmonics
@@ -151,7 +146,7 @@ def test_phase_layout_redraws_cancelling_phases_and_in_phase_option():
     names = DRIVING
     for seed in range(40):
         for axle in ("all", "1"):
-            entries, details = _wheel_layout("wheel_oor", {"eccentricity_mm": 1.0, "bogie": "both", "axle": axle,
+            entries, details = wheel_layout("wheel_oor", {"eccentricity_mm": 1.0, "bogie": "both", "axle": axle,
                                                            "in_phase": False}, names, seed)
             for b in ("front", "rear"):
                 mine = [e for e in entries if e["tyres"].startswith(f"driving_{b}_")]
@@ -159,7 +154,7 @@ def test_phase_layout_redraws_cancelling_phases_and_in_phase_option():
                 assert abs(np.mean(z)) >= 0.3
                 assert abs(sum(e["amplitude_mm"] * zj for e, zj in zip(mine, z))) / 4 == pytest.approx(1.0, abs=1e-12)
                 assert len(mine) == (4 if axle == "all" else 2)
-    entries, details = _wheel_layout("wheel_polygon", {"order": 2, "amplitude_mm": 0.3, "bogie": "rear",
+    entries, details = wheel_layout("wheel_polygon", {"order": 2, "amplitude_mm": 0.3, "bogie": "rear",
                                                        "axle": "2", "in_phase": True}, names, 0)
     assert [e["tyres"] for e in entries] == ["driving_rear_2_left", "driving_rear_2_right"]
     assert all(e["phase"] == 0.0 and e["amplitude_mm"] == pytest.approx(0.6) and e["order"] == 2 for e in entries)
