@@ -83,7 +83,7 @@ class Diagnosis:
     Attributes
     ----------
     dataset : str
-        The data set's folder.
+        The data set as the user named it (its path).
     baseline : str
         Name of the baseline (vehicle name, or the case's name with ``--case``).
     track_scale : float
@@ -312,7 +312,8 @@ def _channel_order(name: str):
 # --------------------------------------------------------------------------------------
 # the diagnosis
 # --------------------------------------------------------------------------------------
-def diagnose(measurement, baseline=None, *, effects=EFFECTS, confirm: bool = True) -> Diagnosis:
+def diagnose(measurement, baseline=None, *, effects=EFFECTS, confirm: bool = True,
+             dataset: str | None = None) -> Diagnosis:
     """Diagnose a measured data set: which unmodelled effect explains its gap to the model.
 
     Parameters
@@ -327,6 +328,9 @@ def diagnose(measurement, baseline=None, *, effects=EFFECTS, confirm: bool = Tru
         Effects of the catalogue to try (default all; ``none`` is always tried).
     confirm : bool
         Check the verdict's deterministic part in the time domain (a few simulations).
+    dataset : str, optional
+        The data set's name as the user gave it (its path), written to diagnosis.json
+        and the report; default the folder the measurement was read from.
 
     Returns
     -------
@@ -408,7 +412,7 @@ def diagnose(measurement, baseline=None, *, effects=EFFECTS, confirm: bool = Tru
     log.info("verdict %s: hold-out gap %.3f -> %.3f dB", verdict.effect, before, after)
 
     diagnosis = Diagnosis(
-        dataset=str(measurement.folder), baseline=_baseline_name(case, baseline),
+        dataset=str(measurement.folder) if dataset is None else str(dataset), baseline=_baseline_name(case, baseline),
         track_scale=verdict.fit.nuisance.track_scale,
         noise_floor={c: float(v) for c, v in zip(channels, nuisance.noise)},
         peaks=peaks, character=character, hypotheses=ordered, verdict=verdict, before=before, after=after,

@@ -192,6 +192,38 @@ def _mode_lines(diagnosis) -> list[tuple[str, float]]:
     return out
 
 
+#: Frequency resolution of the peak markers, Hz (the Welch bin of 4 s segments).
+MARKER_DF_HZ = 0.25
+
+
+def peak_markers(peaks, df_hz: float = MARKER_DF_HZ) -> list[tuple[float, float, float]]:
+    """One marker per run and frequency bin: (speed km/h, frequency Hz, excess dB) of the
+    strongest channel there, weakest first (so that stronger markers are drawn on top).
+
+    Several channels see the same line; drawn one over the other, the last (the weakest)
+    would hide the strongest's colour.
+    """
+    best: dict = {}
+    for p in peaks:
+        key = (p.run, round(p.frequency_hz / df_hz))
+        if key not in best or p.excess_db > best[key].excess_db:
+            best[key] = p
+    return sorted(((p.speed_kmh, p.frequency_hz, p.excess_db) for p in best.values()), key=lambda m: m[2])
+
+
+def draw_peaks(fig: Figure, ax, peaks):
+    """Scatter of the excess peaks coloured by their excess (dB, the colour bar spans the
+    weakest to the strongest marker); returns the scatter or None."""
+    markers = peak_markers(peaks)
+    if not markers:
+        return None
+    speed, freq, excess = (np.array(x) for x in zip(*markers))
+    sc = ax.scatter(speed, freq, c=excess, s=10 + 2 * excess, cmap="viridis", vmin=float(excess.min()),
+                    vmax=float(excess.max()), edgecolor="k", lw=0.3, zorder=3)
+    fig.colorbar(sc, ax=ax, label="excess over the baseline [dB]")
+    return sc
+
+
 def figure_peaks_vs_speed(diagnosis) -> Figure:
     """Excess peaks against speed with the candidate lines."""
     fig = Figure(figsize=(8, 5.5), constrained_layout=True)
@@ -220,11 +252,7 @@ def figure_peaks_vs_speed(diagnosis) -> Figure:
         if all(abs(f - g) > 0.35 for g in shown):
             ax.text(x_text, f, f"{label} {f:.2f} Hz", fontsize=6, color="tab:purple", va="bottom")
             shown.append(f)
-    if diagnosis.peaks:
-        p = diagnosis.peaks[:200]
-        sc = ax.scatter([x.speed_kmh for x in p], [x.frequency_hz for x in p], c=[x.excess_db for x in p],
-                        s=[10 + 2 * x.excess_db for x in p], cmap="viridis", edgecolor="k", lw=0.3, zorder=3)
-        fig.colorbar(sc, ax=ax, label="excess [dB]")
+    draw_peaks(fig, ax, diagnosis.peaks)
     ax.set_xlim(v[0], v[-1])
     ax.set_ylim(0, 20.5)
     ax.set_xlabel("speed [km/h]")
@@ -314,6 +342,46 @@ def _fmt_params(p: dict) -> str:
     return ", ".join(f"{k} = {v:.4g}" if isinstance(v, float) else f"{k} = {v}" for k, v in p.items()) or "-"
 
 
+_PATH_ROWS = (("bogie_excess_db", "bogie channels"), ("carbody_excess_db", "car-body channels"),
+              ("front_excess_db", "front end (front bogie, car-body front)"),
+              ("rear_excess_db", "rear end (rear bogie, car-body rear)"))
+
+
+def transmission_text(paths: dict, top=None) -> list[str]:
+    """The transmission paths at the strongest peak in words and as a table (Markdown lines).
+
+    Parameters
+    ----------
+    paths : dict
+        :func:`monorail_exu.diagnosis.characterise.transmission_paths`: the excess (dB) per
+        body and per end, ``body`` (``bogie`` or ``carbody``) and ``end`` (``front``,
+        ``rear`` or ``both``).
+    top : Peak, optional
+        The strongest peak (named in the sentence).
+    """
+    where = f" ({top.channel} in {top.run}, {top.frequency_hz:.2f} Hz)" if top is not None else ""
+    words = []
+    if "body" in paths:
+        bogie, body = paths["bogie_excess_db"], paths["carbody_excess_db"]
+        if paths["body"] == "bogie":
+            words.append(f"the excess is larger on the bogies ({bogie:.1f} dB) than on the car body ({body:.1f} dB), "
+                         "so it enters through the running gear and the suspension filters it on its way up")
+        else:
+            words.append(f"the excess is larger on the car body ({body:.1f} dB) than on the bogies ({bogie:.1f} dB), "
+                         "so it arises in or above the suspension (a car-body mode, a car-body input)")
+    if "end" in paths:
+        front, rear = paths["front_excess_db"], paths["rear_excess_db"]
+        if paths["end"] == "both":
+            words.append(f"it is about as large at both ends (front {front:.1f} dB, rear {rear:.1f} dB, "
+                         "within 6 dB of each other)")
+        else:
+            words.append(f"it is stronger at the {paths['end']} end (front {front:.1f} dB, rear {rear:.1f} dB)")
+    sentence = f"Transmission at the strongest peak{where}: " + ("; ".join(words) if words else "see the table") + "."
+    lines = [sentence, "", "| channels | excess at the peak [dB] |", "|---|---|"]
+    lines += [f"| {label} | {paths[key]:.1f} |" for key, label in _PATH_ROWS if key in paths]
+    return lines + [""]
+
+
 def write_report(diagnosis, folder: Path) -> Path:
     """``report.md`` and its PNG figures in ``folder``."""
     figs = {}
@@ -375,14 +443,15 @@ def write_report(diagnosis, folder: Path) -> Path:
               f"Speed dependence: **{ch.speed_dependence}**"
               + (f", wavelength {d['gap']['wavelength_m']:.3f} m" if d["gap"]["wavelength_m"] else "")
               + (f", frequency {ch.constant_hz:.3f} Hz" if ch.constant_hz else "")
-              + f"; stationary: **{ch.stationary}**; strongest channel: {ch.strongest_channel}.", ""]
+              + f"; stationary: **{'yes' if ch.stationary else 'no, the excess is confined to part of a run'}**"
+              + f"; strongest channel: {ch.strongest_channel}.", ""]
     if ch.transient:
         t = ch.transient
         lines += [f"Most prominent transient: {t['channel']} in {t['run']} at {t['time_s']:.1f} s, "
                   f"{t['ratio']:.1f} times the run's median STFT band energy "
                   f"(stationary records stay below {t['threshold']:.1f}).", ""]
     if ch.paths:
-        lines += ["Transmission at the strongest peak: " + ", ".join(f"{k} {v}" for k, v in ch.paths.items()), ""]
+        lines += transmission_text(ch.paths, diagnosis.peaks[0] if diagnosis.peaks else None)
     lines += [f"![gap map]({figs['gap']})", "", f"![peaks against speed]({figs['peaks']})", "",
               "| run | speed | channel | frequency [Hz] | excess [dB] |", "|---|---|---|---|---|"]
     for p in d["gap"]["peaks"][:15]:

@@ -630,18 +630,22 @@ def reproduce(out: str | Path = "results/paper", quick: bool = False, workers: i
         write_measurement(tmp / "field_test", [rep.field_test[v] for v in SPEEDS_KMH], vehicle="chongqing-l2",
                           description="synthetic field test: the 6 mm out-of-round model over track seed "
                                       f"{FIELD_TEST_SEED} with white sensor noise (stand-in for the study's data)")
-        _diagnose_field_test(rep, tmp)
+        _diagnose_field_test(rep, tmp, Path(out))
         write_json(tmp / "facts.json", rep.facts)
         (tmp / "README.md").write_text(paper_readme(rep), encoding="utf-8")
     return rep
 
 
-def _diagnose_field_test(rep: Reproduction, folder: Path) -> None:
-    """Diagnose the written synthetic field test from its data alone, into ``diagnosis/``."""
+def _diagnose_field_test(rep: Reproduction, folder: Path, out: Path) -> None:
+    """Diagnose the written synthetic field test from its data alone, into ``diagnosis/``.
+
+    ``folder`` is the staging folder being written, ``out`` the results folder as the
+    user gave it: the diagnosis names the data set ``out/field_test``.
+    """
     from monorail_exu.diagnosis import diagnose, write_diagnosis
     from monorail_exu.files.measurement import read_measurement
 
-    d = diagnose(read_measurement(folder / "field_test"))
+    d = diagnose(read_measurement(folder / "field_test"), dataset=str(out / "field_test"))
     write_diagnosis(d, folder / "diagnosis")
     out = d.to_dict()
     rep.facts["diagnosis"] = {"effect": out["verdict"]["effect"], "parameters": out["verdict"]["parameters"],
