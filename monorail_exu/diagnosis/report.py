@@ -168,7 +168,7 @@ def figure_gap_map(diagnosis) -> Figure:
         ax.set_title(f"{r.name}, {r.speed_kmh:g} km/h: measured over baseline", fontsize=9)
     axes[-1].set_xlabel("frequency [Hz]")
     if mesh is not None:
-        fig.colorbar(mesh, ax=list(axes), label="excess d [dB]")
+        fig.colorbar(mesh, ax=list(axes), label="excess d [dB] (clipped at ±20)", extend="both")
     return fig
 
 
