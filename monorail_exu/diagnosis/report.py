@@ -474,7 +474,8 @@ def write_report(diagnosis, folder: Path) -> Path:
     elif conf.get("method") == "failed":
         lines.append(f"Attempted and failed: {conf.get('error')}.")
     else:
-        lines.append(conf["method"] + f" ({conf['simulations']} simulation(s)).")
+        method = conf["method"]
+        lines.append(method[:1].upper() + method[1:] + f" ({conf['simulations']} simulation(s)).")
         if "gap_after_time_domain" in conf:
             lines.append(f"Hold-out gap with the linear deterministic part {conf['gap_after_linear']:.3f} dB, "
                          f"with the simulated one {conf['gap_after_time_domain']:.3f} dB.")
