@@ -232,9 +232,9 @@ def synthesize(effect: str, parameters: dict | None = None, speeds_kmh=(40, 50, 
     Parameters
     ----------
     effect : str
-        One of :data:`EFFECTS`: ``none``, ``wheel_oor``, ``wheel_polygon``,
-        ``beam_span``, ``carbody_flexible_mode``, ``parameter_mismatch``,
-        ``local_defect``.
+        One of the catalogue (:data:`monorail_exu.diagnosis.effects.EFFECTS`): ``none``,
+        ``wheel_oor``, ``wheel_polygon``, ``beam_span``, ``carbody_flexible_mode``,
+        ``parameter_mismatch``, ``local_defect``.
     parameters : dict, optional
         The effect's parameters (None values count as not given):
 
