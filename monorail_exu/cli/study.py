@@ -18,7 +18,7 @@ def add_study_parser(subparsers) -> None:
     p.add_argument("--out", help="results folder (default results/<study name>/; reused to resume)")
     p.add_argument("--workers", type=int, metavar="N", help="local worker processes (default: all cores)")
     p.add_argument("--scheduler", metavar="ADDRESS",
-                   help="run on an existing Dask cluster, e.g. tcp://10.0.0.5:8786 (needs monorail-exu[dask])")
+                   help="run on an existing Dask cluster, e.g. tcp://scheduler:8786 (needs monorail-exu[dask])")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.set_defaults(func=study_command)
 
