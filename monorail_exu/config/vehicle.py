@@ -331,7 +331,8 @@ def apply_scale(data: dict, scale: dict, source: str) -> dict:
             raise CaseError(f"{source}: scale.{key}: factor must be a positive number (got {factor!r})")
         value = lookup(out, key, f"{source}: scale.{key}")
         if isinstance(value, bool) or not (
-            isinstance(value, (int, float)) or (isinstance(value, list) and all(isinstance(v, (int, float)) for v in value))
+            isinstance(value, (int, float))
+            or (isinstance(value, list) and all(isinstance(v, (int, float)) for v in value))
         ):
             raise CaseError(f"{source}: scale.{key}: only numbers can be scaled (value is {value!r})")
         scaled = [v * factor for v in value] if isinstance(value, list) else value * factor

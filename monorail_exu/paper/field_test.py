@@ -21,7 +21,8 @@ def add_sensor_noise(response: Response, seed: int) -> Response:
     for name, x in sorted(response.channels.items()):
         sigma = np.sqrt(NOISE_DENSITY[name.split("_")[0]] * fs / 2)
         channels[name] = x + rng.normal(0.0, sigma, size=x.shape)
-    meta = dict(response.metadata, synthetic="6 mm out-of-round model, track seed %d, sensor noise" % FIELD_TEST_SEED)
+    label = f"6 mm out-of-round model, track seed {FIELD_TEST_SEED:d}, sensor noise"
+    meta = dict(response.metadata, synthetic=label)
     return Response(response.time.copy(), channels, response.speed_kmh, "measurement", response.name, meta)
 
 

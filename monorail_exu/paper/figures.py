@@ -23,8 +23,10 @@ def fig02_irregularity(case: Case) -> tuple[Figure, dict]:
     speed = 60 / 3.6
     surfaces = track_surfaces_for(case.with_overrides({"track.start_position_m": 0.0}), speed, 12.0)
     x = np.linspace(0.0, 150.0, 3001)
-    names = [("guide_upper_left", "(a) upper left guide surface"), ("guide_upper_right", "(c) upper right guide surface"),
-             ("guide_lower_left", "(b) lower left guide surface"), ("guide_lower_right", "(d) lower right guide surface"),
+    names = [("guide_upper_left", "(a) upper left guide surface"),
+             ("guide_upper_right", "(c) upper right guide surface"),
+             ("guide_lower_left", "(b) lower left guide surface"),
+             ("guide_lower_right", "(d) lower right guide surface"),
              ("running_left", "(e) left running surface"), ("running_right", "(f) right running surface")]
     fig, axes = _fig(3, 2, (10, 8))
     data = {"position_m": x}
@@ -136,7 +138,8 @@ def fig10_plot(rows: list[dict], liftoff: dict) -> Figure:
     ax.set_title("x: the driving tyres start to lift off (linear estimate); computed points 0-10 mm", fontsize=8)
     ax.legend(fontsize=8)
     ax.grid(True, alpha=0.3)
-    fig.suptitle("Fig. 10: car-body vertical acceleration at the out-of-round frequency against eccentricity", fontsize=10)
+    fig.suptitle("Fig. 10: car-body vertical acceleration at the out-of-round frequency against eccentricity",
+                 fontsize=10)
     return fig
 
 

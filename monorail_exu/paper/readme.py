@@ -22,7 +22,8 @@ def collect_facts(rep: Reproduction, case: Case) -> None:
     facts["bogie_bounce_hz"] = round(modes["bogie_front_bounce"].frequency_hz, 3)
     facts["carbody_bounce_hz"] = round(modes["carbody_bounce"].frequency_hz, 3)
     facts["two_dof_hz"] = [round(x, 3) for x in two_dof_frequencies(rep.tables["table5_parameters"])]
-    facts["oor_frequency_hz"] = {v: round(oor_frequency_hz(v, rep.oor[v].rolling_circumference_m), 3) for v in SPEEDS_KMH}
+    facts["oor_frequency_hz"] = {v: round(oor_frequency_hz(v, rep.oor[v].rolling_circumference_m), 3)
+                                 for v in SPEEDS_KMH}
     span = case.vehicle.track_beam.span
     facts["pier_span_frequency_60_hz"] = round(60 / 3.6 / span, 3)
     ratio = {}
@@ -32,7 +33,8 @@ def collect_facts(rep: Reproduction, case: Case) -> None:
                          / line_amplitude(r["carbody_front_z"], r.sample_rate_hz, f0), 2)
     facts["bogie_over_carbody_at_line"] = ratio
     sp = rep.tables["fig12_sperling"]
-    facts["sperling_increase"] = {r["speed_kmh"]: round(r["sperling_with_oor"] - r["sperling_without_oor"], 3) for r in sp}
+    facts["sperling_increase"] = {r["speed_kmh"]: round(r["sperling_with_oor"] - r["sperling_without_oor"], 3)
+                                  for r in sp}
     t2 = rep.tables["table2_sperling"]
     facts["field_test_vertical_sperling"] = {f'{r["speed_kmh"]:g}_{r["position"]}': r["sperling"]
                                              for r in t2 if r["direction"] == "vertical"}
@@ -91,7 +93,8 @@ def paper_readme(rep: Reproduction) -> str:
         "**About the measured data.** The study's field data is not public. Every figure or table that",
         "the study draws from measurements is drawn here from a *synthetic field test*: this project's",
         f"own model of the 6 mm out-of-round case, over another track seed ({FIELD_TEST_SEED}), with white",
-        f"sensor noise ({NOISE_DENSITY['carbody']:g} (m/s²)²/Hz on the car body, {NOISE_DENSITY['bogie']:g} on the bogies). It is in",
+        f"sensor noise ({NOISE_DENSITY['carbody']:g} (m/s²)²/Hz on the car body, "
+        f"{NOISE_DENSITY['bogie']:g} on the bogies). It is in",
         "`field_test/` (measurement format) and can be diagnosed with `monorail-exu diagnose`.",
         "Agreement with it therefore shows that the analysis recovers what the model put in, not that",
         "the model matches the Chongqing car.",
@@ -109,18 +112,24 @@ def paper_readme(rep: Reproduction) -> str:
         "| Fig. 5 `fig05.png` | F(f)/f is largest at 5.9 Hz | maximum at 5.9 Hz (vertical) |",
         "| Fig. 6 `fig06.png` | the abnormal frequency is constant in time, so it is not the track | the line is a "
         "constant ridge over the whole record; the track content is broadband |",
-        "| Figs. 7, 8 `fig07.png`, `fig08.png` | a dominant line at every speed, rising with speed; also on the bogie | "
+        "| Figs. 7, 8 `fig07.png`, `fig08.png` | a dominant line at every speed, rising with speed; "
+        "also on the bogie | "
         f"yes; on the bogie it is {min(f['bogie_over_carbody_at_line'].values()):.1f}–"
-        f"{max(f['bogie_over_carbody_at_line'].values()):.1f} times the car body's: the path runs through the driving tyres |",
+        f"{max(f['bogie_over_carbody_at_line'].values()):.1f} times the car body's: "
+        "the path runs through the driving tyres |",
         f"| Table 3 `table3_wavelength.csv` | wavelength 2.96–3.02 m, rolling circumference 2.97 m | "
-        f"{f['wavelength_range_m'][0]:.3f}–{f['wavelength_range_m'][1]:.3f} m against C = {f['rolling_circumference_m']:.4f} m |",
-        f"| pier span | the span is much longer than 3 m | the 22 m span would give {f['pier_span_frequency_60_hz']:.2f} Hz at 60 km/h, not 5.6 Hz |",
-        "| Fig. 9 `fig09.png` | two ways to model out-of-round | both methods give the same line (within 10 % in amplitude) |",
+        f"{f['wavelength_range_m'][0]:.3f}–{f['wavelength_range_m'][1]:.3f} m "
+        f"against C = {f['rolling_circumference_m']:.4f} m |",
+        "| pier span | the span is much longer than 3 m | the 22 m span would give "
+        f"{f['pier_span_frequency_60_hz']:.2f} Hz at 60 km/h, not 5.6 Hz |",
+        "| Fig. 9 `fig09.png` | two ways to model out-of-round | "
+        "both methods give the same line (within 10 % in amplitude) |",
         "| Fig. 10 `fig10.png`, `fig10_eccentricity.csv` | amplitude grows with eccentricity, the speed trend stays | "
         "linear growth; dotted lines mark where the driving tyres start to lift off: "
         + ", ".join(f"{v:g} km/h: {e:.1f} mm" for v, e in lift.items()) + " (linear estimate) |",
         "| Fig. 11, Table 4 `fig11.png`, `table4_frequency.csv` | simulated and measured dominant frequencies agree | "
-        + "; ".join(f"{r['speed_kmh']:g} km/h: {r['measured_frequency_hz']:.2f} / {r['simulated_frequency_hz']:.2f} Hz" for r in t4)
+        + "; ".join(f"{r['speed_kmh']:g} km/h: {r['measured_frequency_hz']:.2f} / {r['simulated_frequency_hz']:.2f} Hz"
+                    for r in t4)
         + " (measured / simulated) |",
         "| Fig. 12 `fig12.png` | out-of-round raises W, especially at low speed | W rises by "
         + ", ".join(f"{inc[v]:+.2f} at {v:g} km/h" for v in inc)
@@ -134,7 +143,8 @@ def paper_readme(rep: Reproduction) -> str:
         "| the whole argument | the abnormal vibration is wheel out-of-round (a research project by hand) | "
         "`monorail-exu diagnose field_test` from the data alone (`diagnosis/report.md`): "
         f"**{f['diagnosis']['effect']}** "
-        + ", ".join(f"{k} {v:.3g}" if isinstance(v, float) else f"{k} {v}" for k, v in f["diagnosis"]["parameters"].items())
+        + ", ".join(f"{k} {v:.3g}" if isinstance(v, float) else f"{k} {v}"
+                    for k, v in f["diagnosis"]["parameters"].items())
         + f"; hold-out gap ratio {f['diagnosis']['ratio']:.2f} |",
         "",
         "## Magnitudes",

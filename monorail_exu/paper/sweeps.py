@@ -14,7 +14,8 @@ def fig10_sweep(settings: Settings) -> list[dict]:
         from monorail_exu.linear.path import linear_run_metrics
 
         for v in SPEEDS_KMH:
-            unit = linear_run_metrics(base_case(settings, {"wheels.out_of_round": [{"tyres": "all", "amplitude_mm": 1.0}]}), v)
+            one_mm = base_case(settings, {"wheels.out_of_round": [{"tyres": "all", "amplitude_mm": 1.0}]})
+            unit = linear_run_metrics(one_mm, v)
             for e in ECCENTRICITIES_MM:
                 rows.append({"speed_kmh": v, "eccentricity_mm": e,
                              "carbody_front_z_amplitude": e * unit["carbody_front_z.oor_amplitude"],

@@ -34,7 +34,8 @@ def table3_wavelength(field_test: dict) -> list[dict]:
     rows = []
     for v, r in field_test.items():
         f = abnormal_frequency(r)
-        rows.append({"speed_kmh": v, "frequency_hz": round(f, 4), "wavelength_m": round(float(wavelength(v / 3.6, f)), 4)})
+        rows.append({"speed_kmh": v, "frequency_hz": round(f, 4),
+                     "wavelength_m": round(float(wavelength(v / 3.6, f)), 4)})
     return rows
 
 

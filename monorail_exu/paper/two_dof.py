@@ -13,13 +13,19 @@ def two_dof_parameters(case: Case, speed_kmh: float) -> list[dict]:
     c_g = (v.guide_tyre.per_bogie * v.guide_tyre.cornering_stiffness
            + v.stabilizing_tyre.per_bogie * v.stabilizing_tyre.cornering_stiffness) / speed
     return [
-        {"symbol": "m_c", "parameter": "car body mass per bogie", "value": v.car_body.mass / v.bogie.count, "unit": "kg"},
+        {"symbol": "m_c", "parameter": "car body mass per bogie",
+         "value": v.car_body.mass / v.bogie.count, "unit": "kg"},
         {"symbol": "m_b", "parameter": "bogie frame mass", "value": v.bogie.mass, "unit": "kg"},
-        {"symbol": "k_s", "parameter": "air-spring vertical stiffness, 2 springs", "value": 2 * v.air_spring.vertical_stiffness, "unit": "N/m"},
-        {"symbol": "c_s", "parameter": "air-spring vertical damping, 2 springs", "value": 2 * v.air_spring.vertical_damping, "unit": "N s/m"},
-        {"symbol": "k_t", "parameter": "driving-tyre radial stiffness, 4 tyres", "value": 4 * v.driving_tyre.vertical_stiffness, "unit": "N/m"},
-        {"symbol": "c_t", "parameter": "driving-tyre radial damping, 4 tyres", "value": 4 * v.driving_tyre.vertical_damping, "unit": "N s/m"},
-        {"symbol": "c_g", "parameter": f"guide/stabilizing tyre vertical slip damping 6 C_alpha/v at {speed_kmh:g} km/h",
+        {"symbol": "k_s", "parameter": "air-spring vertical stiffness, 2 springs",
+         "value": 2 * v.air_spring.vertical_stiffness, "unit": "N/m"},
+        {"symbol": "c_s", "parameter": "air-spring vertical damping, 2 springs",
+         "value": 2 * v.air_spring.vertical_damping, "unit": "N s/m"},
+        {"symbol": "k_t", "parameter": "driving-tyre radial stiffness, 4 tyres",
+         "value": 4 * v.driving_tyre.vertical_stiffness, "unit": "N/m"},
+        {"symbol": "c_t", "parameter": "driving-tyre radial damping, 4 tyres",
+         "value": 4 * v.driving_tyre.vertical_damping, "unit": "N s/m"},
+        {"symbol": "c_g",
+         "parameter": f"guide/stabilizing tyre vertical slip damping 6 C_alpha/v at {speed_kmh:g} km/h",
          "value": round(c_g, 1), "unit": "N s/m"},
     ]
 

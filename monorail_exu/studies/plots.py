@@ -22,7 +22,8 @@ _AXIS_WORDS = {"x": "longitudinal", "y": "lateral", "z": "vertical"}
 
 #: Units of vehicle parameters, by the last part of their name.
 _PARAMETER_UNITS = (
-    ("damping_ratio", "-"), ("frequency_hz", "Hz"), ("friction", "-"), ("mass", "kg"), ("inertia", "kg m²"), ("stiffness", "N/m"), ("damping", "N s/m"),
+    ("damping_ratio", "-"), ("frequency_hz", "Hz"), ("friction", "-"), ("mass", "kg"), ("inertia", "kg m²"),
+    ("stiffness", "N/m"), ("damping", "N s/m"),
     ("radius", "m"), ("spacing", "m"), ("wheelbase", "m"), ("height", "m"), ("length", "m"),
     ("depth", "m"), ("width", "m"), ("span", "m"), ("preload", "N"), ("gravity", "m/s²"),
 )

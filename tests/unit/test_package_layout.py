@@ -40,6 +40,24 @@ def test_no_module_is_over_700_lines(path):
 
 
 def test_the_public_api_imports_from_the_top():
-    from monorail_exu import (Case, CaseError, Measurement, MeasurementError, Response, SolverError,  # noqa: F401
-                              SolverSettings, Vehicle, build_model, linearize, load_case, load_vehicle, modes,
-                              read_measurement, run_case, simulate_run, solve, sperling_index, write_measurement)
+    from monorail_exu import (  # noqa: F401
+        Case,
+        CaseError,
+        Measurement,
+        MeasurementError,
+        Response,
+        SolverError,
+        SolverSettings,
+        Vehicle,
+        build_model,
+        linearize,
+        load_case,
+        load_vehicle,
+        modes,
+        read_measurement,
+        run_case,
+        simulate_run,
+        solve,
+        sperling_index,
+        write_measurement,
+    )
