@@ -11,8 +11,9 @@ from monorail_exu.config.case import Case, load_case
 from monorail_exu.config.vehicle import Vehicle, load_vehicle
 from monorail_exu.errors import CaseError, MeasurementError, SolverError
 from monorail_exu.files.measurement import Measurement, read_measurement, write_measurement
+from monorail_exu.linear.modes import modes
 from monorail_exu.model.builder import build_model
-from monorail_exu.model.linearize import linearize, modes
+from monorail_exu.model.linearize import linearize
 from monorail_exu.model.solver import SolverSettings, solve
 from monorail_exu.response import Response
 from monorail_exu.simulation.run import CaseResult, RunResult, run_case, simulate_run

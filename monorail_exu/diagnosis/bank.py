@@ -18,14 +18,9 @@ from monorail_exu.config.case import Case
 from monorail_exu.config.schema import validate_model
 from monorail_exu.config.vehicle import Vehicle, apply_overrides, apply_scale, vehicle_data
 from monorail_exu.diagnosis.records import Record
-from monorail_exu.diagnosis.spectra import (
-    KERNEL_HALF_WIDTH_HZ,
-    VehicleSystem,
-    WelchGrid,
-    quadrature,
-    smear_matrix,
-    track_response_psd,
-)
+from monorail_exu.diagnosis.spectra import KERNEL_HALF_WIDTH_HZ, WelchGrid, quadrature, smear_matrix
+from monorail_exu.linear.path import track_response_psd
+from monorail_exu.linear.system import LinearSystem
 
 log = logging.getLogger(__name__)
 
@@ -120,13 +115,13 @@ class ModelBank:
         case.vehicle = validate_model(Vehicle, data, f"{base.source} (variant)")
         return case
 
-    def system(self, changes: dict | None, speed_kmh: float) -> VehicleSystem:
+    def system(self, changes: dict | None, speed_kmh: float) -> LinearSystem:
         """The linearized variant at one speed (cached)."""
         key = (variant_key(changes), round(float(speed_kmh), 6))
 
         def make():
             self.evaluations += 1
-            return VehicleSystem(self.case(changes), speed_kmh, self.channels)
+            return LinearSystem(self.case(changes), speed_kmh, self.channels)
 
         return self._systems.get_or(key, make)
 

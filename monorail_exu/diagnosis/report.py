@@ -108,10 +108,10 @@ def expected_sperling(frequency_hz: np.ndarray, psd: np.ndarray, fs: float, dire
 
     The power of every 5 s line ``f_k = k / 5 Hz`` (0.5 Hz to min(40, fs/2)) is the PSD
     integrated over its bin, its amplitude taken as Rayleigh distributed
-    (:func:`monorail_exu.linear.path.sperling_expectation`); a deterministic line is thereby
+    (:func:`monorail_exu.analysis.sperling_expectation.sperling_expectation`); a deterministic line is thereby
     counted as random, which raises W by at most ``Gamma(5/2)^0.1 - 1 = 2.9 %``.
     """
-    from monorail_exu.linear.path import sperling_expectation
+    from monorail_exu.analysis.sperling_expectation import sperling_expectation
 
     T = SPERLING_SEGMENT_S
     f_hi = min(SPERLING_BAND_HZ[1], fs / 2)
@@ -176,12 +176,11 @@ def _mode_lines(diagnosis) -> list[tuple[str, float]]:
     """Constant candidate lines: the baseline's vertical modes and a fitted bending mode."""
     out = []
     try:
-        from monorail_exu.linear.modes import static_model
-        from monorail_exu.model.linearize import linearize, modes
+        from monorail_exu.linear.modes import case_modes
 
         speeds = [r.speed_kmh for r in diagnosis.runs]
         mid = float(np.median(speeds))
-        for m in modes(linearize(static_model(diagnosis.bank.base_case, mid))):
+        for m in case_modes(diagnosis.bank.base_case, mid):
             if any(k in m.label for k in ("bounce", "pitch")) and 0.5 <= m.frequency_hz <= 20:
                 out.append((m.label, m.frequency_hz))
     except Exception as exc:          # the figure is informative only

@@ -15,10 +15,8 @@ same estimator. Three kinds of content enter a model spectrum:
 ``K(delta) = |W(delta)|^2 / (fs sum w_n^2)`` with ``W`` the DTFT of the periodic Hann
 window of ``nperseg`` samples; it integrates to 1 over frequency.
 
-The linear model is :func:`monorail_exu.model.linearize.linearize` of
-:func:`monorail_exu.linear.modes.static_model` with the surface-input matrices of
-:func:`monorail_exu.model.linearize.input_matrices` and the sensor rows of
-:func:`monorail_exu.model.linearize.sensor_matrix`.
+The linear model is :class:`monorail_exu.linear.system.LinearSystem`, its track response
+:func:`monorail_exu.linear.path.track_response_psd`.
 """
 from __future__ import annotations
 
@@ -26,13 +24,8 @@ import logging
 from dataclasses import dataclass, field
 
 import numpy as np
-import scipy.linalg
 
 from monorail_exu.analysis.spectra import welch_psd, welch_segment_count
-from monorail_exu.config.case import Case
-from monorail_exu.linear.modes import static_model
-from monorail_exu.linear.path import temporal_track_psd, track_profiles
-from monorail_exu.model.linearize import channel_matrix, input_matrices, linearize
 
 log = logging.getLogger(__name__)
 
@@ -245,177 +238,3 @@ def line_kernel(bins_hz: np.ndarray, line_hz: np.ndarray, grid: WelchGrid) -> np
     line_hz = np.asarray(line_hz, dtype=float)
     return (_kernel_lookup(bins_hz[:, None] - line_hz[None, :], grid)
             + _kernel_lookup(bins_hz[:, None] + line_hz[None, :], grid))
-
-
-# --------------------------------------------------------------------------------------
-# the linear vehicle
-# --------------------------------------------------------------------------------------
-class VehicleSystem:
-    """The linearized vehicle of one case at one speed: transfer from every tyre input.
-
-    Parameters
-    ----------
-    case : Case
-        Its vehicle (with overrides and worn tyres) is linearized.
-    speed_kmh : float
-        km/h (the tyre slip damping depends on the speed).
-    channels : list of str
-        Output channels ``<sensor>_<x|y|z>``; every one must belong to a sensor of the
-        vehicle.
-
-    Attributes
-    ----------
-    tyre_names, surfaces : list of str
-        Every tyre (driving first) and the beam surface it runs on.
-    a : ndarray
-        Longitudinal contact position of every tyre, m (front positive).
-    driving : ndarray of int
-        Indices of the driving tyres.
-    rolling_circumference : ndarray
-        ``2 pi`` times the loaded radius of every driving tyre, m.
-    """
-
-    def __init__(self, case: Case, speed_kmh: float, channels: list[str]):
-        self.case = case
-        self.speed_kmh = float(speed_kmh)
-        self.speed = self.speed_kmh / 3.6
-        model = static_model(case, speed_kmh)
-        tyres = model.tyres
-        self.tyre_names = list(tyres.names)
-        self.kinds = [t.kind for t in tyres.tyres]
-        self.surfaces = [t.surface for t in tyres.tyres]
-        self.a = np.array([t.contact[0] for t in tyres.tyres])
-        self.driving = np.asarray(tyres.driving)
-        self.rolling_circumference = 2 * np.pi * tyres.r_roll[self.driving]
-        lin = linearize(model)
-        B, Bd = input_matrices(model)
-        self.channels = list(channels)
-        self.R = channel_matrix(model, self.channels)
-        self.M, self.C, self.K = lin.M, lin.C, lin.K
-        self.B, self.Bd = B, Bd
-        self.labels = lin.labels
-        self.has_bending = model.bending is not None
-        self._modal()
-
-    def _modal(self) -> None:
-        """Complex modes of the first-order form, for cheap frequency sweeps.
-
-        ``q = V_q diag(1 / (i omega - lambda)) V^-1 [0; M^-1 (B + i omega Bd)] u``; falls
-        back to direct solves when the modal matrix is ill-conditioned.
-        """
-        n = self.M.shape[0]
-        Minv = np.linalg.inv(self.M)
-        A = np.zeros((2 * n, 2 * n))
-        A[:n, n:] = np.eye(n)
-        A[n:, :n] = -Minv @ self.K
-        A[n:, n:] = -Minv @ self.C
-        lam, V = scipy.linalg.eig(A)
-        try:
-            Vinv = np.linalg.inv(V)
-        except np.linalg.LinAlgError:
-            Vinv = None
-        if Vinv is None or np.linalg.norm(V, 1) * np.linalg.norm(Vinv, 1) > 1e10:
-            self.lam = None
-            return
-        self.lam = lam
-        self.L = self.R @ V[:n]                              # (n_ch, 2n)
-        load = Vinv[:, n:] @ Minv                            # (2n, n)
-        self.P0, self.P1 = load @ self.B, load @ self.Bd     # (2n, n_tyres)
-
-    def driving_names(self) -> list[str]:
-        """Names of the driving tyres, in spin order."""
-        return [self.tyre_names[i] for i in self.driving]
-
-    def transfer(self, frequency_hz) -> np.ndarray:
-        """Acceleration of every channel per m of input under every tyre.
-
-        Parameters
-        ----------
-        frequency_hz : array_like, shape (n_f,)
-            Hz (> 0).
-
-        Returns
-        -------
-        ndarray of complex, shape (n_f, n_ch, n_tyres)
-            ``-omega^2 R (-omega^2 M + i omega C + K)^-1 (B + i omega Bd)``, (m/s^2)/m,
-            for ``x(t) = Re(X e^{i omega t})``.
-        """
-        f = np.asarray(frequency_hz, dtype=float).ravel()
-        w = 2 * np.pi * f
-        iw = 1j * w
-        if self.lam is not None:
-            Z = (self.P0[None] + iw[:, None, None] * self.P1[None]) / (iw[:, None, None] - self.lam[None, :, None])
-            return -(w ** 2)[:, None, None] * np.matmul(self.L[None], Z)
-        out = np.empty((f.size, len(self.channels), self.B.shape[1]), dtype=complex)
-        block = 256
-        for lo in range(0, f.size, block):
-            wb, iwb = w[lo:lo + block], iw[lo:lo + block]
-            D = -(wb ** 2)[:, None, None] * self.M + iwb[:, None, None] * self.C + self.K
-            F = self.B[None, :, :] + iwb[:, None, None] * self.Bd[None, :, :]
-            q = np.linalg.solve(D, F)
-            out[lo:lo + block] = -(wb ** 2)[:, None, None] * np.matmul(self.R[None], q)
-        return out
-
-    def pattern_transfer(self, frequency_hz, gains, delayed: bool = False) -> np.ndarray:
-        """Acceleration of every channel per input pattern, shape (n_f, n_ch, n_pat).
-
-        Parameters
-        ----------
-        gains : ndarray, shape (n_tyres, n_pat)
-            Input under every tyre per pattern, m.
-        delayed : bool
-            Tyre i meets the pattern a_i / v before the car centre (a track feature).
-        """
-        f = np.asarray(frequency_hz, dtype=float).ravel()
-        G = np.asarray(gains, dtype=float)
-        if self.lam is None:
-            H = self.transfer(f)
-            if delayed:
-                H = H * self.delays(f)[:, None, :]
-            return np.einsum("fct,tp->fcp", H, G)
-        w = 2 * np.pi * f
-        iw = 1j * w
-        n2 = self.lam.size
-        out = np.empty((f.size, len(self.channels), G.shape[1]), dtype=complex)
-        if delayed:
-            pos, where = np.unique(np.round(self.a, 9), return_inverse=True)
-            S = np.zeros((pos.size, self.a.size))
-            S[where, np.arange(self.a.size)] = 1.0
-        else:
-            pos, S = np.zeros(1), np.ones((1, self.a.size))
-        # (2n, n_pat, n_pos) per load matrix: tyres at one position share their delay
-        Q0 = np.einsum("rt,jt,tp->rpj", self.P0, S, G)
-        Q1 = np.einsum("rt,jt,tp->rpj", self.P1, S, G)
-        block = max(1, _MAX_MNK // max(n2 * G.shape[1] * pos.size, len(self.channels) * n2 * G.shape[1]))
-        for lo in range(0, f.size, block):
-            wb, iwb = w[lo:lo + block], iw[lo:lo + block]
-            E = np.exp(iwb[None, :] * pos[:, None] / self.speed)               # (n_pos, n_b)
-            Z = (Q0 @ E) + iwb * (Q1 @ E)                                      # (2n, n_pat, n_b)
-            Z = Z / (iwb[None, None, :] - self.lam[:, None, None])
-            Y = (self.L @ Z.reshape(n2, -1)).reshape(len(self.channels), G.shape[1], -1)
-            out[lo:lo + block] = (-(wb ** 2) * Y).transpose(2, 0, 1)
-        return out
-
-    def delays(self, frequency_hz) -> np.ndarray:
-        """``exp(i omega a_i / v)`` per frequency and tyre, shape (n_f, n_tyres): a track
-        feature reaches tyre i a_i / v earlier than the car centre."""
-        f = np.asarray(frequency_hz, dtype=float).ravel()
-        return np.exp(1j * 2 * np.pi * f[:, None] * self.a[None, :] / self.speed)
-
-
-# --------------------------------------------------------------------------------------
-# the track irregularity
-# --------------------------------------------------------------------------------------
-def track_response_psd(system: VehicleSystem, frequency_hz) -> np.ndarray:
-    """PSD of every channel under the case's track irregularity, (m/s^2)^2/Hz, (n_ch, n_f)."""
-    f = np.asarray(frequency_hz, dtype=float)
-    profiles = track_profiles(system.case, system.surfaces)
-    out = np.zeros((len(system.channels), f.size))
-    if not profiles or f.size == 0:
-        return out
-    G = np.stack([p.gains for p in profiles], axis=1)
-    H = system.pattern_transfer(f, G, delayed=True)                     # (n_f, n_ch, n_p)
-    for k, p in enumerate(profiles):
-        S = temporal_track_psd(system.case, p.kind, system.speed, f)
-        out += (np.abs(H[:, :, k]) ** 2).T * S[None, :]
-    return out

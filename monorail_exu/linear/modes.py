@@ -1,30 +1,128 @@
-"""Modes of a case's vehicle at one speed (the ``modes`` command)."""
+"""Modes of the linearized vehicle (the ``modes`` command): eigen-analysis and labels.
+
+The linear model ``M q'' + C q' + K q = f`` comes from
+:func:`monorail_exu.model.linearize.linearize`; its first-order form ``x' = A x``,
+``x = (q, q')``, is decomposed here, for the modes and for the frequency sweeps of
+:class:`monorail_exu.linear.system.LinearSystem`.
+"""
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
+import scipy.linalg
 
 from monorail_exu.config.case import Case
-from monorail_exu.inputs.excitation import tabulate_inputs
-from monorail_exu.model.builder import build_model
-from monorail_exu.model.linearize import LinearModel, Mode, linearize, modes
+from monorail_exu.model.from_case import model_for_case
+from monorail_exu.model.linearize import LinearModel, linearize
 
 
-def static_model(case: Case, speed_kmh: float):
-    """The case's vehicle built at one speed without excitation (static equilibrium)."""
-    from monorail_exu.simulation.run import case_tyres
+@dataclass
+class Mode:
+    """One vibration mode: its dominant motion, undamped natural frequency, damping.
 
-    step = case.solver.step_s
-    time = np.arange(3) * step
-    tyres = case_tyres(case)
-    inputs = tabulate_inputs(tyres, speed_kmh / 3.6, time, step)
-    return build_model(case.vehicle, speed_kmh, inputs, record_forces=False, tyre_specs=tyres)
+    Attributes
+    ----------
+    label : str
+        Coordinate with the largest share of the mode's kinetic energy
+        (``carbody_bounce``, ``bogie_front_pitch``, ...).
+    frequency_hz : float
+        Undamped natural frequency ``|lambda| / 2 pi``, Hz.
+    damping_ratio : float
+        ``-Re(lambda) / |lambda|``.
+    shape : ndarray of complex, shape (n,)
+        Displacement part of the eigenvector, per coordinate.
+    """
+
+    label: str
+    frequency_hz: float
+    damping_ratio: float
+    shape: np.ndarray
+
+    def as_dict(self) -> dict:
+        return {"label": self.label, "frequency_hz": round(float(self.frequency_hz), 4),
+                "damping_ratio": round(float(self.damping_ratio), 4)}
+
+
+def first_order_eig(linear: LinearModel) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Eigen-decomposition of the first-order form ``x' = A x``, ``x = (q, q')``.
+
+    ``A = [[0, I], [-M^-1 K, -M^-1 C]]``.
+
+    Returns
+    -------
+    lam : ndarray of complex, shape (2n,)
+        Eigenvalues, 1/s.
+    V : ndarray of complex, shape (2n, 2n)
+        Right eigenvectors (columns); rows ``:n`` displacement, ``n:`` velocity.
+    Minv : ndarray, shape (n, n)
+        ``M^-1``.
+    """
+    n = linear.M.shape[0]
+    Minv = np.linalg.inv(linear.M)
+    A = np.zeros((2 * n, 2 * n))
+    A[:n, n:] = np.eye(n)
+    A[n:, :n] = -Minv @ linear.K
+    A[n:, n:] = -Minv @ linear.C
+    lam, V = scipy.linalg.eig(A)
+    return lam, V, Minv
+
+
+def modes(linear: LinearModel, min_frequency_hz: float = 0.05) -> list[Mode]:
+    """Oscillatory modes of the damped linear model, lowest first.
+
+    Each mode is labelled by the coordinate with the largest share of its kinetic
+    energy (``carbody_bounce``, ``bogie_front_pitch``, ...). Overdamped and
+    quasi-static motions (wheel spin, the mean-position restraint below
+    ``min_frequency_hz``, Hz) are left out.
+    """
+    n = linear.M.shape[0]
+    lam, vec, _ = first_order_eig(linear)
+    out = []
+    mdiag = np.diag(linear.M)
+    for i in np.flatnonzero(lam.imag > 1e-9):
+        w = abs(lam[i])
+        zeta = -lam[i].real / w
+        f = w / (2 * np.pi)
+        if f < min_frequency_hz or zeta >= 1.0:
+            continue
+        shape = vec[:n, i]
+        energy = np.abs(shape) ** 2 * mdiag
+        out.append((f, zeta, shape, energy))
+    out.sort(key=lambda m: m[0])
+    result = []
+    used: set[str] = set()
+    for f, zeta, shape, energy in out:
+        label = linear.labels[int(np.argmax(energy))]
+        if label.startswith("spin_"):
+            continue
+        result.append(Mode(_unique_label(label, used), f, zeta, shape))
+    return result
+
+
+def _unique_label(label: str, used: set[str]) -> str:
+    """Front and rear bogies move together in pairs of modes: name the pair's second
+    mode after the other bogie; any other repeat gets a running number."""
+    if label in used:
+        for a, b in (("front", "rear"), ("rear", "front")):
+            other = label.replace(f"bogie_{a}_", f"bogie_{b}_")
+            if label.startswith(f"bogie_{a}_") and other not in used:
+                label = other
+                break
+        else:
+            k = 2
+            while f"{label}_{k}" in used:
+                k += 1
+            label = f"{label}_{k}"
+    used.add(label)
+    return label
 
 
 def case_linear_model(case: Case, speed_kmh: float) -> LinearModel:
-    """Linear model (M, C, K) of the case's vehicle at one speed."""
-    return linearize(static_model(case, speed_kmh))
+    """Linear model (M, C, K) of the case's vehicle at one speed (km/h)."""
+    return linearize(model_for_case(case, speed_kmh))
 
 
 def case_modes(case: Case, speed_kmh: float) -> list[Mode]:
-    """Modes of the case's vehicle at one speed, lowest first."""
+    """Modes of the case's vehicle at one speed (km/h), lowest first."""
     return modes(case_linear_model(case, speed_kmh))

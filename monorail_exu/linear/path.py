@@ -2,14 +2,13 @@
 and the wheel out-of-round lines.
 
 One linearization about static equilibrium per (case, speed),
-``M q'' + C q' + K q = B u + Bd u'`` (:func:`monorail_exu.model.linearize.linearize`,
-:func:`monorail_exu.model.linearize.input_matrices`), is decomposed once into the complex
-modes of its first-order form; every frequency after that costs a few small
-matrix products. From it:
+``M q'' + C q' + K q = B u + Bd u'``, decomposed once into the complex modes of its
+first-order form (:class:`monorail_exu.linear.system.LinearSystem`); every frequency
+after that costs a few small matrix products. From it:
 
 * the acceleration PSD of every sensor channel under the track irregularities
   (FRA spectra of :mod:`monorail_exu.inputs.track`, band-limited and scaled like the
-  time-domain profiles of :func:`monorail_exu.simulation.run.track_surfaces_for`);
+  time-domain profiles of :func:`monorail_exu.model.from_case.track_surfaces_for`);
 * the complex amplitude of every deterministic line (wheel out-of-round
   harmonics, test-rig shaker sines);
 * the metrics of :func:`monorail_exu.simulation.metrics.flat_metrics` (RMS, line amplitude
@@ -29,26 +28,20 @@ Analysis*, 3rd ed., Longman 1993 (transmission of random vibration, several
 correlated inputs). FRA spectra: ``docs/references.md`` §3. Sperling index
 (GB 5599-85 / GB/T 5599-2019): ``docs/references.md`` §1. Expected periodogram
 (spectrum convolved with Fejer's kernel): D. B. Percival and A. T. Walden,
-*Spectral Analysis for Physical Applications*, Cambridge 1993, ch. 6. Moments of
-the Rice distribution (sine plus Gaussian noise, raw moments through Kummer's
-function 1F1): S. O. Rice, "Mathematical analysis of random noise", Bell Syst.
-Tech. J. 24 (1945), part III. Gamma moment matching of a sum of positive
-variables: F. E. Satterthwaite, Biometrics Bull. 2 (1946) 110-114.
+*Spectral Analysis for Physical Applications*, Cambridge 1993, ch. 6. The expected
+index from the line statistics: :mod:`monorail_exu.analysis.sperling_expectation`.
 """
 from __future__ import annotations
 
 from dataclasses import dataclass
 
 import numpy as np
-import scipy.linalg
-from scipy.special import gammaln, hyp1f1
 
-from monorail_exu.analysis.sperling import SPERLING_CONSTANT_CM, sperling_weighting
+from monorail_exu.analysis.sperling_expectation import sperling_expectation
 from monorail_exu.config.case import Case
 from monorail_exu.inputs.track import fra_psd
 from monorail_exu.inputs.wheels import resolve_harmonics, tyre_group
-from monorail_exu.linear.modes import static_model
-from monorail_exu.model.linearize import channel_matrix, input_matrices, linearize
+from monorail_exu.linear.system import LinearSystem
 from monorail_exu.simulation.metrics import STUDY_CHANNELS, oor_frequency_hz
 
 __all__ = [
@@ -60,7 +53,7 @@ __all__ = [
     "SPERLING_SEGMENT_S",
     "linear_response",
     "linear_run_metrics",
-    "sperling_expectation",
+    "track_response_psd",
     "transfer_function",
 ]
 
@@ -73,18 +66,6 @@ SPERLING_BAND_HZ = (0.5, 40.0)
 #: Frequency grid points per Sperling line spacing 1 / T (grid step 1 / (4 T) = 0.05 Hz).
 #: For the study vehicle at 20-70 km/h RMS and E[W] are within 0.05 % of a 4 times finer grid.
 GRID_OVERSAMPLING = 4
-
-#: E[A^3] / E[A^2]^1.5 of a Rayleigh amplitude: Gamma(5/2).
-RAYLEIGH_THIRD_MOMENT = float(np.exp(gammaln(2.5)))
-
-_AXES = "xyz"
-_CM3 = 1.0e6  # (m/s^2 -> cm/s^2)^3
-
-#: Largest m n k of one complex matrix product in the modal sweep. OpenBLAS runs zgemm
-#: single-threaded up to 2^16 = 65536; threaded products of this size took up to 100
-#: times longer on a loaded 2-core machine (threads waiting for a busy core), so the
-#: frequency axis is cut into blocks that stay below it.
-_MAX_MNK = 65536
 
 
 # --------------------------------------------------------------------------------------
@@ -133,132 +114,6 @@ class _Line:
 
     frequency_hz: float
     weights: np.ndarray          # (n_tyres,) complex input amplitude, m
-
-
-# --------------------------------------------------------------------------------------
-# the linear system
-# --------------------------------------------------------------------------------------
-class _LinearSystem:
-    """The linearized vehicle of one case at one speed, ready for cheap frequency sweeps.
-
-    Parameters
-    ----------
-    case : Case
-    speed_kmh : float
-    channels : list of str, optional
-        Output channels (``<sensor>_<axis>``); default every sensor's x, y, z.
-    method : {"modal", "direct"}
-        ``modal``: complex modes of the first-order form once, then
-        ``H = -omega^2 L diag(1 / (i omega - lambda)) (P + i omega Pd)``;
-        ``direct``: a batched ``numpy.linalg.solve`` per frequency (reference, and the
-        fallback when the modal matrix is ill-conditioned).
-    """
-
-    def __init__(self, case: Case, speed_kmh: float, channels=None, method: str = "modal"):
-        if not speed_kmh > 0:
-            raise ValueError(f"speed_kmh must be > 0, got {speed_kmh!r}")
-        if method not in ("modal", "direct"):
-            raise ValueError(f"method must be 'modal' or 'direct', got {method!r}")
-        self.case = case
-        self.speed_kmh = float(speed_kmh)
-        self.speed = self.speed_kmh / 3.6
-        model = static_model(case, speed_kmh)
-        self.model = model
-        tyres = model.tyres
-        self.tyre_names = list(tyres.names)
-        self.a = np.array([t.contact[0] for t in tyres.tyres])
-        self.surfaces = [t.surface for t in tyres.tyres]
-        self.driving = np.asarray(tyres.driving)
-        self.rolling_circumference = 2 * np.pi * tyres.r_roll[self.driving]
-        lin = linearize(model)
-        B, Bd = input_matrices(model)
-        if channels is None:
-            channels = [f"{s}_{ax}" for s in model.vehicle.sensors for ax in _AXES]
-        self.channels = list(channels)
-        R = channel_matrix(model, self.channels)
-        self.M, self.C, self.K, self.R = lin.M, lin.C, lin.K, R
-        self.B, self.Bd = B, Bd
-        n = lin.M.shape[0]
-        self.n = n
-        self.method = method
-        if method == "modal":
-            Minv = np.linalg.inv(lin.M)
-            A = np.zeros((2 * n, 2 * n))
-            A[:n, n:] = np.eye(n)
-            A[n:, :n] = -Minv @ lin.K
-            A[n:, n:] = -Minv @ lin.C
-            lam, V = scipy.linalg.eig(A)
-            Vinv = np.linalg.inv(V)
-            if np.linalg.norm(V, 1) * np.linalg.norm(Vinv, 1) > 1e10:
-                self.method = "direct"     # (nearly) defective: solve per frequency instead
-            else:
-                self.lam = lam
-                self.L = R @ V[:n]                          # (n_ch, 2n)
-                modal_load = Vinv[:, n:] @ Minv             # (2n, n) per generalized force
-                self.P = (modal_load @ B, modal_load @ Bd)  # (2n, n_tyres) each
-
-    def rolling_circumference_m(self) -> float:
-        """Mean of 2 pi times the driving tyres' loaded radius, m (as ``simulate_run``)."""
-        return float(np.mean(self.rolling_circumference))
-
-    # responses -------------------------------------------------------------------------
-    def accelerations(self, frequency_hz, gains, delayed: bool = False) -> np.ndarray:
-        """Complex acceleration amplitude of every channel for input patterns.
-
-        Parameters
-        ----------
-        frequency_hz : ndarray, shape (n_f,)
-            Hz (> 0).
-        gains : ndarray, shape (n_tyres, n_pat)
-            Complex surface input under every tyre per pattern, m.
-        delayed : bool
-            Multiply tyre i's input by ``exp(i omega a_i / v)``: a track profile that
-            tyre i at longitudinal position a_i meets a_i / v earlier than the car centre.
-
-        Returns
-        -------
-        ndarray, shape (n_ch, n_f, n_pat)
-            m/s^2 per pattern.
-        """
-        f = np.asarray(frequency_hz, dtype=float).ravel()
-        G = np.asarray(gains, dtype=complex)
-        n_t, n_p = G.shape
-        w = 2 * np.pi * f
-        if self.method == "direct":
-            W = np.broadcast_to(G[:, None, :], (n_t, f.size, n_p))
-            if delayed:
-                W = W * np.exp(1j * w[None, :] * self.a[:, None] / self.speed)[:, :, None]
-            return self._direct(w, W)
-        # the tyres at one longitudinal position share their delay: aggregate them
-        if delayed:
-            pos, where = np.unique(np.round(self.a, 9), return_inverse=True)
-            S = np.zeros((pos.size, n_t))
-            S[where, np.arange(n_t)] = 1.0
-        else:
-            pos, S = np.zeros(1), np.ones((1, n_t))
-        Q = np.concatenate([np.einsum("ri,ji,ip->rpj", P, S, G) for P in self.P])   # (2 * 2n, n_p, n_pos)
-        Q = Q.reshape(-1, pos.size)
-        n2 = self.lam.size
-        out = np.empty((len(self.channels), f.size, n_p), dtype=complex)
-        block = max(1, min(_MAX_MNK // Q.size, _MAX_MNK // (self.L.size * n_p)))
-        for lo in range(0, f.size, block):
-            wb = w[lo:lo + block]
-            iw = 1j * wb
-            E = np.exp(iw[None, :] * pos[:, None] / self.speed)                      # (n_pos, n_b)
-            Z = (Q @ E).reshape(2, n2, n_p, wb.size)
-            Z = (Z[0] + iw * Z[1]) / (iw[None, None, :] - self.lam[:, None, None])   # (2n, n_p, n_b)
-            Y = (self.L @ Z.reshape(n2, -1)).reshape(-1, n_p, wb.size)
-            out[:, lo:lo + block, :] = (-(wb ** 2) * Y).transpose(0, 2, 1)
-        return out
-
-    def _direct(self, w, W) -> np.ndarray:
-        """``-omega^2 R (-omega^2 M + i omega C + K)^-1 (B + i omega Bd) W`` by batched solves."""
-        B, Bd = self.B, self.Bd
-        iw = 1j * w
-        D = -(w ** 2)[:, None, None] * self.M + iw[:, None, None] * self.C + self.K
-        F = np.einsum("ij,jfp->fip", B, W) + iw[:, None, None] * np.einsum("ij,jfp->fip", Bd, W)
-        q = np.linalg.solve(D, F)                                                   # (n_f, n, n_p)
-        return -(w ** 2)[None, :, None] * np.einsum("cj,fjp->cfp", self.R, q)
 
 
 # --------------------------------------------------------------------------------------
@@ -317,7 +172,7 @@ def _track_band_hz(case: Case, speed: float) -> tuple[float, float]:
     return speed / lam_max, speed / lam_min
 
 
-def _deterministic_lines(case: Case, system: _LinearSystem) -> list[_Line]:
+def _deterministic_lines(case: Case, system: LinearSystem) -> list[_Line]:
     """Wheel out-of-round harmonics and shaker sines as lines (same frequency: one line).
 
     Out-of-round (either method): under driving tyre j ``u_j = e cos(2 pi n v t / C_j +
@@ -351,17 +206,17 @@ def _deterministic_lines(case: Case, system: _LinearSystem) -> list[_Line]:
     return merged
 
 
-def _line_amplitudes(system: _LinearSystem, lines: list[_Line]) -> np.ndarray:
+def _line_amplitudes(system: LinearSystem, lines: list[_Line]) -> np.ndarray:
     """Complex acceleration amplitude of every line, m/s^2, shape (n_ch, n_lines)."""
     if not lines:
         return np.zeros((len(system.channels), 0), dtype=complex)
     f = np.array([ln.frequency_hz for ln in lines])
     gains = np.stack([ln.weights for ln in lines], axis=1)
-    y = system.accelerations(f, gains)                  # every line at every frequency
-    return y[:, np.arange(f.size), np.arange(f.size)]
+    y = system.pattern_transfer(f, gains)               # every line at every frequency
+    return y[np.arange(f.size), :, np.arange(f.size)].T
 
 
-def _random_psd(system: _LinearSystem, profiles: list[TrackProfile], frequency_hz: np.ndarray) -> np.ndarray:
+def _random_psd(system: LinearSystem, profiles: list[TrackProfile], frequency_hz: np.ndarray) -> np.ndarray:
     """One-sided acceleration PSD per channel under the track profiles, (n_ch, n_f).
 
     ``S_y(f) = sum_p |sum_i H_yi(omega) g_ip exp(i omega a_i / v)|^2 S_p,t(f)``: tyre i at
@@ -374,13 +229,30 @@ def _random_psd(system: _LinearSystem, profiles: list[TrackProfile], frequency_h
         return out
     v = system.speed
     gains = np.stack([p.gains for p in profiles], axis=1)                     # (n_t, n_p)
-    H = system.accelerations(f, gains, delayed=True)                          # (n_ch, n_f, n_p)
+    H = system.pattern_transfer(f, gains, delayed=True)                       # (n_f, n_ch, n_p)
     S = np.stack([temporal_track_psd(system.case, p.kind, v, f) for p in profiles], axis=1)  # (n_f, n_p)
-    return np.einsum("cfp,fp->cf", np.abs(H) ** 2, S)
+    return np.einsum("fcp,fp->cf", np.abs(H) ** 2, S)
+
+
+def track_response_psd(system: LinearSystem, frequency_hz) -> np.ndarray:
+    """One-sided acceleration PSD per channel under the case's track irregularity.
+
+    Parameters
+    ----------
+    system : LinearSystem
+    frequency_hz : array_like, shape (n_f,)
+        Hz (> 0).
+
+    Returns
+    -------
+    ndarray, shape (n_ch, n_f)
+        (m/s^2)^2/Hz; zero without a track spectrum.
+    """
+    return _random_psd(system, track_profiles(system.case, system.surfaces), frequency_hz)
 
 
 # --------------------------------------------------------------------------------------
-# Sperling index: expectation of the GB 5599 spectral estimator
+# Sperling index: the per-line statistics of the GB 5599 spectral estimator
 # --------------------------------------------------------------------------------------
 def _fejer(delta_bins, n: int) -> np.ndarray:
     """|D|^2 of the normalized rectangular-window (Dirichlet) kernel of n samples.
@@ -394,87 +266,6 @@ def _fejer(delta_bins, n: int) -> np.ndarray:
     small = np.abs(den) < 1e-12
     out = np.where(small, 1.0, num / np.where(small, 1.0, den))
     return out * out
-
-
-def _rice_moments(nu, ms):
-    """E[A^3] and E[A^6] of A = |nu + Z|, Z circular complex Gaussian with E|Z|^2 = ms.
-
-    ``E[A^3] = ms^1.5 Gamma(5/2) 1F1(-3/2; 1; -nu^2/ms)`` (Rice 1945, part III; Rayleigh
-    ``1.329 ms^1.5`` for nu = 0) and ``E[A^6] = nu^6 + 9 nu^4 ms + 18 nu^2 ms^2 +
-    6 ms^3``; ``nu^3`` and ``nu^6`` for ms = 0.
-    """
-    nu = np.asarray(nu, dtype=float)
-    ms = np.asarray(ms, dtype=float)
-    nu2 = nu * nu
-    pos = ms > 0
-    safe = np.where(pos, ms, 1.0)
-    m3 = np.where(pos, safe ** 1.5 * RAYLEIGH_THIRD_MOMENT * hyp1f1(-1.5, 1.0, -nu2 / safe), nu2 * nu)
-    m6 = nu2 ** 3 + 9 * nu2 ** 2 * ms + 18 * nu2 * ms ** 2 + 6 * ms ** 3
-    return m3, m6
-
-
-def sperling_expectation(frequency_hz, random_ms, deterministic_amplitude=0.0, direction="vertical",
-                         statistic="mean"):
-    """Expected GB 5599 spectral Sperling index of one segment from per-line statistics.
-
-    The estimator of :func:`monorail_exu.analysis.sperling.sperling_index` (rectangular
-    window) is ``W = 0.896 S^0.1``, ``S = sum_k A_k^3 F(f_k) / f_k`` with ``A_k`` the
-    peak amplitude of line k in cm/s^2. Per line ``A_k = |nu_k + Z_k|``: a deterministic
-    part ``nu_k`` plus a circular complex Gaussian random part with ``E|Z_k|^2 =
-    random_ms``, i.e. a Rice amplitude (Rayleigh for nu_k = 0: ``E[A^3] = 1.329
-    E[A^2]^1.5``); the lines are taken as independent.
-
-    Parameters
-    ----------
-    frequency_hz : array_like, shape (n_k,)
-        Line frequencies f_k, Hz (> 0).
-    random_ms : array_like, shape (n_k,)
-        E[A_k^2] of the random part, (m/s^2)^2 (``2 S(f_k) / T`` for a smooth one-sided
-        PSD S and segment length T).
-    deterministic_amplitude : array_like, shape (n_k,) or float
-        nu_k, peak amplitude of the deterministic part in line k, m/s^2.
-    direction : {"vertical", "lateral"}
-        F(f) of :func:`~monorail_exu.analysis.sperling.sperling_weighting`.
-    statistic : {"mean", "of_mean"}
-        ``mean``: E[W], what the mean of W over many segments estimates; S is
-        approximated by a Gamma variable with its exact mean and variance
-        (Satterthwaite), ``E[S^0.1] = theta^0.1 Gamma(kappa + 0.1) / Gamma(kappa)``,
-        ``kappa = E[S]^2 / Var S``, ``theta = Var S / E[S]``. ``of_mean``:
-        ``0.896 E[S]^0.1``, the W of the expected cubic sum, larger by Jensen's
-        inequality: by 1-2 % for a purely random response (the study vehicle's lateral
-        channels), by < 0.1 % where an out-of-round line dominates (vertical).
-
-    Returns
-    -------
-    float
-        Sperling index W (dimensionless).
-
-    Notes
-    -----
-    GB 5599-85 / GB/T 5599-2019 spectral form, ``docs/references.md`` §1; Rice moments:
-    S. O. Rice, Bell Syst. Tech. J. 24 (1945), part III. Checked against a Monte-Carlo
-    mean of :func:`~monorail_exu.analysis.sperling.sperling_index` (within 0.15 %).
-    """
-    f = np.asarray(frequency_hz, dtype=float)
-    ms = np.broadcast_to(np.asarray(random_ms, dtype=float), f.shape)
-    nu = np.broadcast_to(np.asarray(deterministic_amplitude, dtype=float), f.shape)
-    if np.any(f <= 0) or np.any(ms < 0) or np.any(nu < 0):
-        raise ValueError("frequency_hz must be > 0, random_ms and deterministic_amplitude >= 0")
-    if statistic not in ("mean", "of_mean"):
-        raise ValueError(f"statistic must be 'mean' or 'of_mean', got {statistic!r}")
-    w = _CM3 * np.asarray(sperling_weighting(f, direction)) / f
-    m3, m6 = _rice_moments(nu, ms)
-    mu = float(np.sum(w * m3))
-    if mu <= 0:
-        return 0.0
-    if statistic == "of_mean":
-        return float(SPERLING_CONSTANT_CM * mu ** 0.1)
-    var = float(np.sum(w * w * np.maximum(m6 - m3 * m3, 0.0)))
-    if var <= 1e-14 * mu * mu:
-        return float(SPERLING_CONSTANT_CM * mu ** 0.1)
-    kappa = mu * mu / var
-    theta = var / mu
-    return float(SPERLING_CONSTANT_CM * theta ** 0.1 * np.exp(gammaln(kappa + 0.1) - gammaln(kappa)))
 
 
 @dataclass
@@ -600,7 +391,7 @@ def linear_run_metrics(case: Case, speed_kmh: float) -> dict:
           (0 without out-of-round);
         * ``<ch>.sperling`` (car-body channels; vertical for ``_z``, lateral for
           ``_y``): E[W] of the GB 5599 spectral estimator with 5 s rectangular
-          segments, lines f_k = k / T in 0.5-40 Hz (see :func:`sperling_expectation`;
+          segments, lines f_k = k / T in 0.5-40 Hz (see :func:`~.sperling_expectation`;
           random part per line from the expected periodogram, the deterministic lines
           through the Dirichlet kernel).
 
@@ -610,15 +401,15 @@ def linear_run_metrics(case: Case, speed_kmh: float) -> dict:
     the track band. Assumes the linear regime (no tyre lift-off). The time-domain mean of
     W over segments (and seeds) estimates E[W]; W of the expected spectrum would be 1-2 %
     higher for a purely random response (``statistic="of_mean"`` of
-    :func:`sperling_expectation`). Checked against :func:`monorail_exu.simulation.run.simulate_run`
+    :func:`~.sperling_expectation`). Checked against :func:`monorail_exu.simulation.run.simulate_run`
     in ``tests/integration/test_frequency.py``.
     """
     channels = _study_channels(case)
-    system = _LinearSystem(case, speed_kmh, channels)
+    system = LinearSystem(case, speed_kmh, channels)
     return _metrics(case, system)
 
 
-def _metrics(case: Case, system: _LinearSystem) -> dict:
+def _metrics(case: Case, system: LinearSystem) -> dict:
     v = system.speed
     fs = float(case.run.sample_rate_hz)
     circumference = system.rolling_circumference_m()
@@ -673,7 +464,7 @@ def linear_response(case: Case, speed_kmh: float, frequency_hz=None) -> LinearRe
     f = np.arange(0.1, 50.0 + 1e-9, 0.025) if frequency_hz is None else np.asarray(frequency_hz, dtype=float)
     if f.ndim != 1 or np.any(f <= 0) or not np.all(np.isfinite(f)):
         raise ValueError("frequency_hz must be a 1-D array of finite frequencies > 0 Hz")
-    system = _LinearSystem(case, speed_kmh)
+    system = LinearSystem(case, speed_kmh)
     profiles = track_profiles(case, system.surfaces)
     psd = _random_psd(system, profiles, f)
     lines = _deterministic_lines(case, system)
@@ -736,10 +527,9 @@ def transfer_function(case: Case, speed_kmh: float, frequency_hz, channel: str, 
     f = np.asarray(frequency_hz, dtype=float)
     if np.any(f <= 0) or not np.all(np.isfinite(f)):
         raise ValueError("frequency_hz must be finite and > 0 Hz")
-    system = _LinearSystem(case, speed_kmh, [channel])
-    kinds = [t.kind for t in system.model.tyres.tyres]
-    sel = _select_tyres(system.tyre_names, kinds, tyres)
+    system = LinearSystem(case, speed_kmh, [channel])
+    sel = _select_tyres(system.tyre_names, system.kinds, tyres)
     w = np.zeros((len(system.tyre_names), 1))
     w[sel, 0] = 1.0
-    H = system.accelerations(f.ravel(), w)[0, :, 0]
+    H = system.pattern_transfer(f.ravel(), w)[:, 0, 0]
     return H.reshape(f.shape)

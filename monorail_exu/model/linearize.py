@@ -1,4 +1,9 @@
-"""Linearization about static equilibrium: mass, damping, stiffness; modes; labels.
+"""Linearization of the Exudyn model about static equilibrium.
+
+Mass, damping and stiffness, the generalized forces of the tyre surface inputs, the
+sensor (channel) rows and a label per coordinate: everything that needs the Exudyn
+system. The frequency response and the modes built on them are in
+:mod:`monorail_exu.linear`.
 
 The tyre slip forces make the damping depend on speed (C_alpha / v per tyre), so a
 linear model belongs to one speed.
@@ -9,7 +14,6 @@ from dataclasses import dataclass
 
 import exudyn as exu
 import numpy as np
-import scipy.linalg
 
 from monorail_exu.model.builder import Model
 from monorail_exu.model.layout import BOGIES
@@ -37,20 +41,6 @@ class LinearModel:
     K: np.ndarray
     labels: list[str]
     speed: float
-
-
-@dataclass
-class Mode:
-    """One vibration mode: its dominant motion, undamped natural frequency, damping."""
-
-    label: str
-    frequency_hz: float
-    damping_ratio: float
-    shape: np.ndarray
-
-    def as_dict(self) -> dict:
-        return {"label": self.label, "frequency_hz": round(float(self.frequency_hz), 4),
-                "damping_ratio": round(float(self.damping_ratio), 4)}
 
 
 def coordinate_labels(model: Model) -> list[str]:
@@ -81,58 +71,6 @@ def linearize(model: Model) -> LinearModel:
     ss = simulation_settings(SolverSettings(), 1.0)
     M, K, D = exu.ComputeLinearizedSystem(model.mbs, ss)[:3]
     return LinearModel(np.asarray(M), np.asarray(D), np.asarray(K), coordinate_labels(model), model.speed)
-
-
-def modes(linear: LinearModel, min_frequency_hz: float = 0.05) -> list[Mode]:
-    """Oscillatory modes of the damped linear model, lowest first.
-
-    Each mode is labelled by the coordinate with the largest share of its kinetic
-    energy (``carbody_bounce``, ``bogie_front_pitch``, ...). Overdamped and
-    quasi-static motions (wheel spin, the mean-position restraint below
-    ``min_frequency_hz``) are left out.
-    """
-    n = linear.M.shape[0]
-    Minv = np.linalg.inv(linear.M)
-    A = np.block([[np.zeros((n, n)), np.eye(n)], [-Minv @ linear.K, -Minv @ linear.C]])
-    lam, vec = scipy.linalg.eig(A)
-    out = []
-    used: set[str] = set()
-    mdiag = np.diag(linear.M)
-    for i in np.flatnonzero(lam.imag > 1e-9):
-        w = abs(lam[i])
-        zeta = -lam[i].real / w
-        f = w / (2 * np.pi)
-        if f < min_frequency_hz or zeta >= 1.0:
-            continue
-        shape = vec[:n, i]
-        energy = np.abs(shape) ** 2 * mdiag
-        out.append((f, zeta, shape, energy))
-    out.sort(key=lambda m: m[0])
-    result = []
-    for f, zeta, shape, energy in out:
-        label = linear.labels[int(np.argmax(energy))]
-        if label.startswith("spin_"):
-            continue
-        result.append(Mode(_unique_label(label, used), f, zeta, shape))
-    return result
-
-
-def _unique_label(label: str, used: set[str]) -> str:
-    """Front and rear bogies move together in pairs of modes: name the pair's second
-    mode after the other bogie; any other repeat gets a running number."""
-    if label in used:
-        for a, b in (("front", "rear"), ("rear", "front")):
-            other = label.replace(f"bogie_{a}_", f"bogie_{b}_")
-            if label.startswith(f"bogie_{a}_") and other not in used:
-                label = other
-                break
-        else:
-            k = 2
-            while f"{label}_{k}" in used:
-                k += 1
-            label = f"{label}_{k}"
-    used.add(label)
-    return label
 
 
 def input_matrices(model: Model) -> tuple[np.ndarray, np.ndarray]:

@@ -25,9 +25,10 @@ from monorail_exu.analysis.sperling import sperling_grade, sperling_index, sperl
 from monorail_exu.config.case import Case
 from monorail_exu.files.measurement import write_measurement
 from monorail_exu.files.results import staged_folder, write_json
+from monorail_exu.model.from_case import track_surfaces_for
 from monorail_exu.response import Response
 from monorail_exu.simulation.metrics import oor_frequency_hz
-from monorail_exu.simulation.run import RunResult, simulate_run, track_surfaces_for
+from monorail_exu.simulation.run import RunResult, simulate_run
 
 log = logging.getLogger(__name__)
 
@@ -217,10 +218,10 @@ def liftoff_eccentricity_mm(case: Case, speed_kmh: float) -> float:
     """Eccentricity (mm, in phase on all driving tyres) at which the dynamic normal force of
     the most loaded-off driving tyre reaches its static load, from the linear model (the
     track's contribution neglected)."""
-    from monorail_exu.linear.modes import static_model
+    from monorail_exu.model.from_case import model_for_case
     from monorail_exu.model.linearize import input_matrices, linearize
 
-    model = static_model(case, speed_kmh)
+    model = model_for_case(case, speed_kmh)
     lin = linearize(model)
     B, Bd = input_matrices(model)
     t = model.tyres

@@ -15,12 +15,7 @@ from tqdm.auto import tqdm
 from monorail_exu.config.case import Case
 from monorail_exu.files.measurement import write_measurement
 from monorail_exu.files.results import check_target, staged_folder, write_json, write_yaml
-from monorail_exu.inputs.beam import beam_features
-from monorail_exu.inputs.excitation import tabulate_inputs
-from monorail_exu.inputs.track import build_track_surfaces, read_profile_csv
-from monorail_exu.inputs.wheels import resolve_harmonics
-from monorail_exu.model.builder import build_model
-from monorail_exu.model.layout import tyre_layout
+from monorail_exu.model.from_case import model_for_case
 from monorail_exu.model.solver import SolverSettings, solve, to_response
 from monorail_exu.response import Response
 from monorail_exu.simulation.metrics import run_metrics
@@ -89,42 +84,6 @@ def run_file_name(speed_kmh: float) -> str:
     return f"run_{speed_kmh:g}kmh.csv"
 
 
-def track_surfaces_for(case: Case, speed: float, total_s: float):
-    """Beam surfaces covering every tyre's path during the run (None: smooth beam)."""
-    tr = case.track
-    if tr.shaker is not None or (tr.scale == 0 and tr.profile_csv is None):
-        return None
-    tyres = tyre_layout(case.vehicle)
-    xs = [t.contact[0] for t in tyres]
-    start = tr.start_position_m + min(xs) - 1.0
-    length = speed * total_s + (max(xs) - min(xs)) + 2.0
-    profile = read_profile_csv(case.profile_path) if tr.profile_csv else None
-    return build_track_surfaces(length, tr.seed, track_class=tr.track_class, wavelength_band_m=tuple(tr.wavelength_band_m),
-                                scale=tr.scale, vertical=tr.vertical, cross_level=tr.cross_level,
-                                alignment=tr.alignment, width_variation=tr.width_variation,
-                                start_m=start, profile=profile)
-
-
-def case_tyres(case: Case):
-    """The vehicle's tyres with the case's per-tyre radius offsets (worn tyres).
-
-    A worn tyre keeps its share of the static load (the model does not redistribute
-    it); it rolls on its own smaller loaded radius, so its out-of-round line sits at a
-    higher frequency than its neighbours'.
-    """
-    tyres = tyre_layout(case.vehicle)
-    for t in tyres:
-        offset = case.wheels.radius_offset_mm.get(t.name)
-        if offset:
-            t.radius += offset * 1e-3
-    return tyres
-
-
-def ramp_duration(case: Case) -> float:
-    """Fade-in of all inputs, s: half the run-in, at most 2 s."""
-    return min(case.run.run_in_s / 2.0, 2.0)
-
-
 def simulate_run(case: Case, speed_kmh: float, progress=None) -> RunResult:
     """Simulate one speed of a case from static equilibrium.
 
@@ -136,27 +95,12 @@ def simulate_run(case: Case, speed_kmh: float, progress=None) -> RunResult:
     progress : callable, optional
         Called with the simulated time (s) about once per simulated second.
     """
-    vehicle = case.vehicle
     speed = speed_kmh / 3.6
     run, sol = case.run, case.solver
     settings = SolverSettings(sol.step_s, sol.spectral_radius, sol.newton)
     total = run.run_in_s + run.duration_s + TAIL_S
     n_steps = int(round(total / settings.step_s))
-    time = np.arange(n_steps + 1) * settings.step_s
-    tyres = case_tyres(case)
-    driving_names = [t.name for t in tyres if t.kind == "driving"]
-    harmonics = resolve_harmonics(case.wheels, driving_names)
-    method1 = case.wheels.method == "equivalent_irregularity"
-    shaker = case.track.shaker
-    ramp_s = ramp_duration(case)
-    inputs = tabulate_inputs(
-        tyres, speed, time, settings.step_s, track_surfaces_for(case, speed, total),
-        x_start=case.track.start_position_m, ramp_s=ramp_s, harmonics=harmonics,
-        equivalent_irregularity=method1,
-        shaker=(shaker.frequencies_hz, shaker.amplitude_mm * 1e-3) if shaker else None,
-        beam=beam_features(case.track))
-    model = build_model(vehicle, speed_kmh, inputs, harmonics=harmonics, radius_deviation=not method1,
-                        ramp_s=ramp_s, tyre_specs=tyres)
+    model = model_for_case(case, speed_kmh, duration_s=total)
     model.progress = progress
     log.info("%s: %g km/h, %d steps of %g s", case.name, speed_kmh, n_steps, settings.step_s)
     solution = solve(model, settings, n_steps * settings.step_s)

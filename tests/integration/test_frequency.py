@@ -8,10 +8,13 @@ from scipy.integrate import quad
 
 from monorail_exu.analysis.lines import line_amplitude
 from monorail_exu.analysis.sperling import sperling_index
+from monorail_exu.analysis.sperling_expectation import _rice_moments, sperling_expectation
 from monorail_exu.config.case import load_case
 from monorail_exu.linear import path as F
+from monorail_exu.linear.system import LinearSystem
+from monorail_exu.model.from_case import track_surfaces_for
 from monorail_exu.simulation.metrics import flat_metrics
-from monorail_exu.simulation.run import simulate_run, track_surfaces_for
+from monorail_exu.simulation.run import simulate_run
 
 CASES = Path(__file__).resolve().parents[2] / "cases"
 SPEEDS = (40.0, 50.0, 60.0, 70.0)
@@ -86,8 +89,8 @@ def test_transfer_function_tyre_selection_adds_up():
 def test_modal_sweep_equals_direct_solve():
     case = oor_case(**{"track.cross_level": True, "track.width_variation": True})
     channels = ["carbody_front_z", "bogie_rear_z", "carbody_rear_y"]
-    modal = F._LinearSystem(case, 55.0, channels)
-    direct = F._LinearSystem(case, 55.0, channels, method="direct")
+    modal = LinearSystem(case, 55.0, channels)
+    direct = LinearSystem(case, 55.0, channels, method="direct")
     assert modal.method == "modal" and direct.method == "direct"
     profiles = F.track_profiles(case, modal.surfaces)
     assert [p.name for p in profiles] == ["vertical", "cross_level", "alignment", "width_upper", "width_lower"]
@@ -145,8 +148,8 @@ def test_sperling_expectation_matches_monte_carlo(line):
     k, f_k = F._sperling_lines(FS, grid.n_seg)
     ms = F._random_line_ms(grid, _synthetic_psd(grid.f)[None, :], k)[0]
     nu = F._deterministic_line_amplitude(np.array([f0]), np.array([[line]]), f_k, grid.n_seg, FS)[0]
-    expected = F.sperling_expectation(f_k, ms, nu, "vertical")
-    of_mean = F.sperling_expectation(f_k, ms, nu, "vertical", statistic="of_mean")
+    expected = sperling_expectation(f_k, ms, nu, "vertical")
+    of_mean = sperling_expectation(f_k, ms, nu, "vertical", statistic="of_mean")
     # the expected periodogram is 2 S(f_k) / T plus leakage (Fejer's kernel), which
     # lifts the lines near the band edges and far from the 1.25 Hz peak by a few %
     inner = (f_k > 1.5) & (f_k < 21.5)
@@ -171,15 +174,15 @@ def test_sperling_expectation_limits():
     f = np.array([1.0, 5.0])
     # a pure line: W of GB 5599 of that line, whatever the statistic
     for statistic in ("mean", "of_mean"):
-        w = F.sperling_expectation(f, [0.0, 0.0], [1.0, 0.0], statistic=statistic)
+        w = sperling_expectation(f, [0.0, 0.0], [1.0, 0.0], statistic=statistic)
         assert w == pytest.approx(0.896 * (100.0**3 * 0.325) ** 0.1, rel=1e-12)
     # Rayleigh: E[A^3] = 1.329 E[A^2]^1.5
-    w = F.sperling_expectation(f, [1.0, 0.0], 0.0, statistic="of_mean")
+    w = sperling_expectation(f, [1.0, 0.0], 0.0, statistic="of_mean")
     assert w == pytest.approx(0.896 * (1.32934 * 100.0**3 * 0.325) ** 0.1, rel=1e-5)
-    m3, m6 = F._rice_moments(np.array([0.0, 2.0, 3.0]), np.array([1.0, 1.0, 0.0]))
+    m3, m6 = _rice_moments(np.array([0.0, 2.0, 3.0]), np.array([1.0, 1.0, 0.0]))
     np.testing.assert_allclose(m3, [1.329340388, 12.64420584, 27.0], rtol=1e-8)
     np.testing.assert_allclose(m6, [6.0, 286.0, 729.0])
-    assert F.sperling_expectation(f, [0.0, 0.0]) == 0.0
+    assert sperling_expectation(f, [0.0, 0.0]) == 0.0
 
 
 def test_linear_response_matches_metrics():

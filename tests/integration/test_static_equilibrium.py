@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from monorail_exu.config.case import load_case
-from monorail_exu.linear.modes import static_model
+from monorail_exu.model.from_case import model_for_case
 from monorail_exu.model.solver import SolverSettings, simulation_settings
 from monorail_exu.simulation.run import simulate_run
 from tests.conftest import CASES, short
@@ -35,7 +35,7 @@ def test_no_startup_jolt(smooth_run):
 def test_static_solver_finds_the_reference_state():
     """Exudyn's own static solver, started from the built model, moves nothing."""
     case = load_case(CASES / "chongqing_baseline.yaml")
-    model = static_model(case, 60.0)
+    model = model_for_case(case, 60.0)
     ss = simulation_settings(SolverSettings(), 1.0)
     ss.staticSolver.loadStepDuration = 1e-9
     ss.staticSolver.verboseMode = 0

@@ -1,0 +1,107 @@
+"""A case's vehicle as an Exudyn model at one speed: tyres, wheel out-of-round, inputs, build.
+
+The one translation of a :class:`~monorail_exu.config.case.Case` into a
+:class:`~monorail_exu.model.builder.Model`, used by the time integration
+(:func:`monorail_exu.simulation.run.simulate_run`) and, without excitation, by the
+linearization (:mod:`monorail_exu.linear`).
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from monorail_exu.config.case import Case
+from monorail_exu.inputs.beam import beam_features
+from monorail_exu.inputs.excitation import tabulate_inputs
+from monorail_exu.inputs.track import build_track_surfaces, read_profile_csv
+from monorail_exu.inputs.wheels import resolve_harmonics
+from monorail_exu.model.builder import Model, build_model
+from monorail_exu.model.layout import tyre_layout
+
+#: Time steps tabulated for a model without excitation (the input table needs a few).
+STATIC_STEPS = 2
+
+
+def case_tyres(case: Case):
+    """The vehicle's tyres with the case's per-tyre radius offsets (worn tyres).
+
+    A worn tyre keeps its share of the static load (the model does not redistribute
+    it); it rolls on its own smaller loaded radius, so its out-of-round line sits at a
+    higher frequency than its neighbours'.
+    """
+    tyres = tyre_layout(case.vehicle)
+    for t in tyres:
+        offset = case.wheels.radius_offset_mm.get(t.name)
+        if offset:
+            t.radius += offset * 1e-3
+    return tyres
+
+
+def track_surfaces_for(case: Case, speed: float, total_s: float):
+    """Beam surfaces covering every tyre's path during the run (None: smooth beam).
+
+    Parameters
+    ----------
+    speed : float
+        m/s.
+    total_s : float
+        Simulated time, s.
+    """
+    tr = case.track
+    if tr.shaker is not None or (tr.scale == 0 and tr.profile_csv is None):
+        return None
+    tyres = tyre_layout(case.vehicle)
+    xs = [t.contact[0] for t in tyres]
+    start = tr.start_position_m + min(xs) - 1.0
+    length = speed * total_s + (max(xs) - min(xs)) + 2.0
+    profile = read_profile_csv(case.profile_path) if tr.profile_csv else None
+    return build_track_surfaces(length, tr.seed, track_class=tr.track_class,
+                                wavelength_band_m=tuple(tr.wavelength_band_m), scale=tr.scale,
+                                vertical=tr.vertical, cross_level=tr.cross_level,
+                                alignment=tr.alignment, width_variation=tr.width_variation,
+                                start_m=start, profile=profile)
+
+
+def ramp_duration(case: Case) -> float:
+    """Fade-in of all inputs, s: half the run-in, at most 2 s."""
+    return min(case.run.run_in_s / 2.0, 2.0)
+
+
+def model_for_case(case: Case, speed_kmh: float, duration_s: float | None = None) -> Model:
+    """The case's vehicle (worn tyres included) built at one speed in static equilibrium.
+
+    Parameters
+    ----------
+    case : Case
+    speed_kmh : float
+        Constant running speed, km/h.
+    duration_s : float, optional
+        Simulated time, s: the case's excitation (track irregularity or measured
+        profile, wheel out-of-round by either method, shaker, beam span and local
+        defects, all faded in over :func:`ramp_duration`) is tabulated on
+        ``round(duration_s / solver.step_s) + 1`` steps and the tyre forces are recorded.
+        None (default): no excitation and no force recording, the model to linearize.
+
+    Returns
+    -------
+    Model
+    """
+    step = case.solver.step_s
+    tyres = case_tyres(case)
+    speed = speed_kmh / 3.6
+    if duration_s is None:
+        time = np.arange(STATIC_STEPS + 1) * step
+        inputs = tabulate_inputs(tyres, speed, time, step)
+        return build_model(case.vehicle, speed_kmh, inputs, record_forces=False, tyre_specs=tyres)
+    time = np.arange(int(round(duration_s / step)) + 1) * step
+    harmonics = resolve_harmonics(case.wheels, [t.name for t in tyres if t.kind == "driving"])
+    method1 = case.wheels.method == "equivalent_irregularity"
+    shaker = case.track.shaker
+    ramp_s = ramp_duration(case)
+    inputs = tabulate_inputs(
+        tyres, speed, time, step, track_surfaces_for(case, speed, duration_s),
+        x_start=case.track.start_position_m, ramp_s=ramp_s, harmonics=harmonics,
+        equivalent_irregularity=method1,
+        shaker=(shaker.frequencies_hz, shaker.amplitude_mm * 1e-3) if shaker else None,
+        beam=beam_features(case.track))
+    return build_model(case.vehicle, speed_kmh, inputs, harmonics=harmonics, radius_deviation=not method1,
+                       ramp_s=ramp_s, tyre_specs=tyres)
