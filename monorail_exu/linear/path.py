@@ -230,8 +230,9 @@ def _random_psd(system: LinearSystem, profiles: list[TrackProfile], frequency_hz
     v = system.speed
     gains = np.stack([p.gains for p in profiles], axis=1)                     # (n_t, n_p)
     H = system.pattern_transfer(f, gains, delayed=True)                       # (n_f, n_ch, n_p)
-    S = np.stack([temporal_track_psd(system.case, p.kind, v, f) for p in profiles], axis=1)  # (n_f, n_p)
-    return np.einsum("fcp,fp->cf", np.abs(H) ** 2, S)
+    for k, p in enumerate(profiles):
+        out += (np.abs(H[:, :, k]) ** 2).T * temporal_track_psd(system.case, p.kind, v, f)[None, :]
+    return out
 
 
 def track_response_psd(system: LinearSystem, frequency_hz) -> np.ndarray:

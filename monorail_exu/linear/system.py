@@ -197,18 +197,19 @@ class LinearSystem:
             S[where, np.arange(n_t)] = 1.0
         else:
             pos, S = np.zeros(1), np.ones((1, n_t))
-        Q = np.concatenate([np.einsum("ri,ji,ip->rpj", P, S, G) for P in (self.P0, self.P1)])  # (2 * 2n, n_p, n_pos)
-        Q = Q.reshape(-1, pos.size)
-        n2 = self.lam.size
-        out = np.empty((f.size, len(self.channels), n_p), dtype=complex)
-        block = max(1, min(_MAX_MNK // Q.size, _MAX_MNK // (self.L.size * n_p)))
+        # (2n, n_pat, n_pos) per load matrix
+        Q0 = np.einsum("rt,jt,tp->rpj", self.P0, S, G)
+        Q1 = np.einsum("rt,jt,tp->rpj", self.P1, S, G)
+        n2, n_ch = self.lam.size, len(self.channels)
+        out = np.empty((f.size, n_ch, n_p), dtype=complex)
+        block = max(1, _MAX_MNK // max(n2 * n_p * pos.size, n_ch * n2 * n_p))
         for lo in range(0, f.size, block):
             wb = w[lo:lo + block]
             iw = 1j * wb
             E = np.exp(iw[None, :] * pos[:, None] / self.speed)                      # (n_pos, n_b)
-            Z = (Q @ E).reshape(2, n2, n_p, wb.size)
-            Z = (Z[0] + iw * Z[1]) / (iw[None, None, :] - self.lam[:, None, None])   # (2n, n_p, n_b)
-            Y = (self.L @ Z.reshape(n2, -1)).reshape(-1, n_p, wb.size)
+            Z = (Q0 @ E) + iw * (Q1 @ E)                                             # (2n, n_p, n_b)
+            Z = Z / (iw[None, None, :] - self.lam[:, None, None])
+            Y = (self.L @ Z.reshape(n2, -1)).reshape(n_ch, n_p, -1)
             out[lo:lo + block] = (-(wb ** 2) * Y).transpose(2, 0, 1)
         return out
 
