@@ -30,16 +30,16 @@ ROOT = Path(__file__).resolve().parents[1]
 
 #: Stages of the linear path: (label, file suffix, function name) as cProfile names them.
 STAGES = (
-    ("model build (modes.static_model)", "monorail_exu/modes.py", "static_model"),
-    ("  of it: tyre linearization (RollingTyreSet.linearization)", "monorail_exu/tyres.py", "linearization"),
-    ("  of it: tyre Jacobians (RollingTyreSet._jacobians)", "monorail_exu/tyres.py", "_jacobians"),
-    ("linearize (Exudyn ComputeLinearizedSystem)", "monorail_exu/linear.py", "linearize"),
-    ("input matrices (linear.input_matrices)", "monorail_exu/linear.py", "input_matrices"),
+    ("model build (from_case.model_for_case)", "monorail_exu/model/from_case.py", "model_for_case"),
+    ("  of it: tyre linearization (RollingTyreSet.linearization)", "monorail_exu/model/tyres.py", "linearization"),
+    ("  of it: tyre Jacobians (RollingTyreSet._jacobians)", "monorail_exu/model/tyres.py", "_jacobians"),
+    ("linearize (Exudyn ComputeLinearizedSystem)", "monorail_exu/model/linearize.py", "linearize"),
+    ("input matrices (linearize.input_matrices)", "monorail_exu/model/linearize.py", "input_matrices"),
     ("complex modes (scipy.linalg.eig)", "scipy/linalg/_decomp.py", "eig"),
-    ("random PSD sweep (frequency._random_psd)", "monorail_exu/frequency.py", "_random_psd"),
-    ("expected periodogram (frequency._random_line_ms)", "monorail_exu/frequency.py", "_random_line_ms"),
-    ("lines (frequency._line_amplitudes)", "monorail_exu/frequency.py", "_line_amplitudes"),
-    ("Sperling E[W] (frequency.sperling_expectation)", "monorail_exu/frequency.py", "sperling_expectation"),
+    ("random PSD sweep (path._random_psd)", "monorail_exu/linear/path.py", "_random_psd"),
+    ("expected periodogram (path._random_line_ms)", "monorail_exu/linear/path.py", "_random_line_ms"),
+    ("lines (path._line_amplitudes)", "monorail_exu/linear/path.py", "_line_amplitudes"),
+    ("Sperling E[W] (sperling_expectation)", "monorail_exu/analysis/sperling_expectation.py", "sperling_expectation"),
 )
 
 
