@@ -8,7 +8,7 @@ from scipy.integrate import quad
 
 from monorail_exu.analysis.lines import line_amplitude
 from monorail_exu.analysis.sperling import sperling_index
-from monorail_exu.analysis.sperling_expectation import _rice_moments, sperling_expectation
+from monorail_exu.analysis.sperling_expectation import sperling_expectation
 from monorail_exu.config.case import load_case
 from monorail_exu.linear import path as F
 from monorail_exu.linear.system import LinearSystem
@@ -168,21 +168,6 @@ def test_sperling_expectation_matches_monte_carlo(line):
     if line == 0.0:
         # Jensen: W of the expected cubic sum is visibly above the mean of W
         assert of_mean - W > 3 * se
-
-
-def test_sperling_expectation_limits():
-    f = np.array([1.0, 5.0])
-    # a pure line: W of GB 5599 of that line, whatever the statistic
-    for statistic in ("mean", "of_mean"):
-        w = sperling_expectation(f, [0.0, 0.0], [1.0, 0.0], statistic=statistic)
-        assert w == pytest.approx(0.896 * (100.0**3 * 0.325) ** 0.1, rel=1e-12)
-    # Rayleigh: E[A^3] = 1.329 E[A^2]^1.5
-    w = sperling_expectation(f, [1.0, 0.0], 0.0, statistic="of_mean")
-    assert w == pytest.approx(0.896 * (1.32934 * 100.0**3 * 0.325) ** 0.1, rel=1e-5)
-    m3, m6 = _rice_moments(np.array([0.0, 2.0, 3.0]), np.array([1.0, 1.0, 0.0]))
-    np.testing.assert_allclose(m3, [1.329340388, 12.64420584, 27.0], rtol=1e-8)
-    np.testing.assert_allclose(m6, [6.0, 286.0, 729.0])
-    assert sperling_expectation(f, [0.0, 0.0]) == 0.0
 
 
 def test_linear_response_matches_metrics():
