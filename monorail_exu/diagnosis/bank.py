@@ -145,7 +145,7 @@ class ModelBank:
         def make():
             fine, W = self.smear(record.grid, record.speed)
             S = track_response_psd(self.system(changes, record.speed_kmh), fine)
-            return np.einsum("cm,km->ck", S, W)   # no threaded BLAS (see spectra._MAX_MNK)
+            return np.einsum("cm,km->ck", S, W)   # no threaded BLAS (see linear.system._MAX_MNK)
 
         return self._track.get_or(key, make)
 

@@ -40,12 +40,6 @@ OVERSAMPLING = 8
 KERNEL_HALF_WIDTH_HZ = 4.0
 
 
-#: Largest m n k of one matrix product: OpenBLAS runs zgemm single-threaded below 2^16;
-#: threaded products of small matrices are very slow on a loaded machine (threads wait
-#: for busy cores), so frequency sweeps are cut into blocks that stay below it.
-_MAX_MNK = 65536
-
-
 # --------------------------------------------------------------------------------------
 # the Welch grid and the Hann kernel
 # --------------------------------------------------------------------------------------
