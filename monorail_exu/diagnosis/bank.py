@@ -19,17 +19,11 @@ from monorail_exu.config.schema import validate_model
 from monorail_exu.config.vehicle import Vehicle, apply_overrides, apply_scale, vehicle_data
 from monorail_exu.diagnosis.lines import span_basis
 from monorail_exu.diagnosis.records import Record
-from monorail_exu.diagnosis.spectra import (
-    KERNEL_HALF_WIDTH_HZ,
-    VehicleSystem,
-    WelchGrid,
-    line_kernel,
-    quadrature,
-    smear_matrix,
-    track_response_psd,
-)
+from monorail_exu.diagnosis.spectra import KERNEL_HALF_WIDTH_HZ, WelchGrid, line_kernel, quadrature, smear_matrix
 from monorail_exu.diagnosis.transient import transient_psd
 from monorail_exu.inputs.wheels import resolve_harmonics
+from monorail_exu.linear.path import track_response_psd
+from monorail_exu.linear.system import LinearSystem
 
 log = logging.getLogger(__name__)
 
@@ -124,13 +118,13 @@ class ModelBank:
         case.vehicle = validate_model(Vehicle, data, f"{base.source} (variant)")
         return case
 
-    def system(self, changes: dict | None, speed_kmh: float) -> VehicleSystem:
+    def system(self, changes: dict | None, speed_kmh: float) -> LinearSystem:
         """The linearized variant at one speed (cached)."""
         key = (variant_key(changes), round(float(speed_kmh), 6))
 
         def make():
             self.evaluations += 1
-            return VehicleSystem(self.case(changes), speed_kmh, self.channels)
+            return LinearSystem(self.case(changes), speed_kmh, self.channels)
 
         return self._systems.get_or(key, make)
 
@@ -154,7 +148,7 @@ class ModelBank:
         def make():
             fine, W = self.smear(record.grid, record.speed)
             S = track_response_psd(self.system(changes, record.speed_kmh), fine)
-            return np.einsum("cm,km->ck", S, W)   # no threaded BLAS (see spectra._MAX_MNK)
+            return np.einsum("cm,km->ck", S, W)   # no threaded BLAS (see linear.system._MAX_MNK)
 
         return self._track.get_or(key, make)
 

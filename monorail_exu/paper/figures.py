@@ -8,9 +8,10 @@ from monorail_exu.analysis.plots import plot_stft
 from monorail_exu.analysis.spectra import amplitude_spectrum, stft
 from monorail_exu.analysis.sperling import sperling_weight_function
 from monorail_exu.config.case import Case
+from monorail_exu.model.from_case import track_surfaces_for
 from monorail_exu.paper.settings import ECCENTRICITIES_MM, SCALED_KEYS, SPEEDS_KMH
 from monorail_exu.paper.two_dof import two_dof_response
-from monorail_exu.simulation.run import RunResult, track_surfaces_for
+from monorail_exu.simulation.run import RunResult
 
 
 def _fig(rows=1, cols=1, size=(8, 5)):

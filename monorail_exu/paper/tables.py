@@ -54,10 +54,10 @@ def liftoff_eccentricity_mm(case: Case, speed_kmh: float) -> float:
     """Eccentricity (mm, in phase on all driving tyres) at which the dynamic normal force of
     the most loaded-off driving tyre reaches its static load, from the linear model (the
     track's contribution neglected)."""
-    from monorail_exu.linear.modes import static_model
+    from monorail_exu.model.from_case import model_for_case
     from monorail_exu.model.linearize import input_matrices, linearize
 
-    model = static_model(case, speed_kmh)
+    model = model_for_case(case, speed_kmh)
     lin = linearize(model)
     B, Bd = input_matrices(model)
     t = model.tyres
