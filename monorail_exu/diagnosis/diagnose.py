@@ -22,9 +22,7 @@ Welch PSD replaces the linear one; the resulting gap is reported beside the line
 """
 from __future__ import annotations
 
-import json
 import logging
-import math
 import time
 import warnings
 from dataclasses import dataclass, field
@@ -40,6 +38,7 @@ from monorail_exu.diagnosis.locate import Peak, base_model, candidate_exclusions
 from monorail_exu.diagnosis.records import Record, build_records, check_lengths
 from monorail_exu.errors import CaseError, MeasurementError
 from monorail_exu.files.measurement import Measurement, read_measurement
+from monorail_exu.files.plain import json_text, plain
 
 log = logging.getLogger(__name__)
 
@@ -185,12 +184,12 @@ class Diagnosis:
         if details:
             out["details"] = details
         if self.confirmation is not None:
-            out["confirmation"] = _plain(self.confirmation)
+            out["confirmation"] = plain(self.confirmation)
         return out
 
     def to_json(self, indent: int = 2) -> str:
         """``diagnosis.json`` as text."""
-        return json.dumps(self.to_dict(), indent=indent)
+        return json_text(self.to_dict(), indent=indent)
 
 
 #: The parameters docs/diagnosis-output.md defines for each effect (the JSON contract);
@@ -210,13 +209,13 @@ CONTRACT_PARAMETERS = {
 def contract_parameters(effect: str, parameters: dict) -> dict:
     """The parameters of an effect as the output contract names them."""
     keys = CONTRACT_PARAMETERS.get(effect, ())
-    return {k: v for k, v in _plain(parameters).items() if k in keys}
+    return {k: v for k, v in plain(parameters).items() if k in keys}
 
 
 def extra_parameters(effect: str, parameters: dict) -> dict:
     """What a fit found beyond the contract's parameters."""
     keys = CONTRACT_PARAMETERS.get(effect, ())
-    return {k: v for k, v in _plain(parameters).items() if k not in keys}
+    return {k: v for k, v in plain(parameters).items() if k not in keys}
 
 
 def _explained_wavelength(fit: Fit) -> float | None:
@@ -229,20 +228,6 @@ def _explained_wavelength(fit: Fit) -> float | None:
     if fit.effect == "beam_span":
         return p.get("span_m")
     return None
-
-
-def _plain(value):
-    if isinstance(value, dict):
-        return {str(k): _plain(v) for k, v in value.items()}
-    if isinstance(value, (list, tuple)):
-        return [_plain(v) for v in value]
-    if isinstance(value, (np.floating,)):
-        return float(value)
-    if isinstance(value, (np.integer,)):
-        return int(value)
-    if isinstance(value, float) and not math.isfinite(value):
-        return None
-    return value
 
 
 # --------------------------------------------------------------------------------------

@@ -28,7 +28,9 @@ from monorail_exu.analysis.sperling import sperling_index
 from monorail_exu.diagnosis.characterise import band_energy
 from monorail_exu.diagnosis.gap import log_ratio_db
 from monorail_exu.diagnosis.records import Record
+from monorail_exu.files.atomic import atomic_write_text
 from monorail_exu.files.results import staged_folder
+from monorail_exu.files.tables import write_columns
 
 log = logging.getLogger(__name__)
 
@@ -58,7 +60,7 @@ def write_diagnosis(diagnosis, out, force: bool = False, report: bool = True) ->
     """
     out = Path(out)
     with staged_folder(out, force) as tmp:
-        (tmp / "diagnosis.json").write_text(diagnosis.to_json() + "\n", encoding="utf-8")
+        atomic_write_text(tmp / "diagnosis.json", diagnosis.to_json() + "\n")
         write_spectra(diagnosis, tmp / "spectra")
         if report:
             write_report(diagnosis, tmp)
@@ -77,9 +79,8 @@ def write_spectra(diagnosis, folder: Path) -> list[Path]:
         stem = Path(r.run).stem
         for j, ch in enumerate(r.channels):
             p = folder / f"{stem}__{ch}.csv"
-            data = np.column_stack([f, base[j], fitted[j]])
-            np.savetxt(p, data, delimiter=",", header="frequency_hz,baseline_psd,fitted_psd", comments="",
-                       fmt=("%.6f", "%.8e", "%.8e"))
+            write_columns(p, {"frequency_hz": f, "baseline_psd": base[j], "fitted_psd": fitted[j]},
+                          fmt=("%.6f", "%.8e", "%.8e"))
             paths.append(p)
     return paths
 

@@ -49,14 +49,11 @@ import copy
 import difflib
 import logging
 import math
-import os
-import tempfile
 from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
-import yaml
 
 from monorail_exu.errors import CaseError
 from monorail_exu.response import Response
@@ -686,18 +683,10 @@ def synthesize(effect: str, parameters: dict | None = None, speeds_kmh=(40, 50, 
 
 def write_truth(path, truth: dict) -> Path:
     """Write a truth mapping as YAML (atomically: a temporary file, then a rename)."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    text = yaml.safe_dump(truth, sort_keys=False, allow_unicode=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8") as fh:
-            fh.write(text)
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
-    return path
+    from monorail_exu.files.plain import write_yaml
+
+    write_yaml(path, truth)
+    return Path(path)
 
 
 # ----------------------------------------------------------------------------

@@ -2,41 +2,73 @@
 
 Everything a command writes goes into a hidden temporary folder beside the target;
 only when all files are complete is it moved into place. An interrupted or failed
-run therefore never leaves half-written results.
+run therefore never leaves half-written results. :func:`check_target` refuses a
+target that could not be written before any work is done.
+
+Files inside the folder are written with :mod:`monorail_exu.files.plain`
+(:func:`write_json`, :func:`write_yaml`) and :mod:`monorail_exu.files.tables`.
 """
 from __future__ import annotations
 
-import json
 import os
 import shutil
 import tempfile
 from contextlib import contextmanager
 from pathlib import Path
 
-import yaml
+from monorail_exu.errors import CaseError, OutputError
+from monorail_exu.files.atomic import folder_mode
+from monorail_exu.files.plain import write_json, write_yaml
 
-from monorail_exu.errors import CaseError
+__all__ = ["check_target", "staged_folder", "write_json", "write_yaml"]
 
 
-def check_target(out: Path, force: bool) -> None:
-    """Refuse a non-empty target folder unless ``force``."""
+def check_target(out: str | os.PathLike, force: bool) -> None:
+    """Refuse a results folder that cannot be written, before any work is done.
+
+    Raises
+    ------
+    CaseError
+        ``out`` is a non-empty folder and ``force`` is not set.
+    OutputError
+        ``out`` is not a folder, lies under a file, or its nearest existing
+        ancestor folder is not writable.
+    """
+    out = Path(out)
     if out.exists():
         if not out.is_dir():
-            raise CaseError(f"{out}: exists and is not a folder")
+            raise OutputError(f"{out}: exists and is not a folder")
         if any(out.iterdir()) and not force:
             raise CaseError(f"{out}: folder is not empty (use --force to replace it)")
+    parent = out.absolute().parent
+    while not parent.exists():
+        parent = parent.parent
+    if not parent.is_dir():
+        raise OutputError(f"{out}: cannot create the folder: {parent} is a file, not a folder")
+    if not os.access(parent, os.W_OK | os.X_OK):
+        raise OutputError(f"{out}: cannot write into {parent} (permission denied)")
 
 
 @contextmanager
-def staged_folder(out: Path, force: bool = False):
-    """Yield a temporary folder that replaces ``out`` when the block succeeds."""
+def staged_folder(out: str | os.PathLike, force: bool = False):
+    """Yield a temporary folder that replaces ``out`` when the block succeeds.
+
+    The folder gets the user's umask (``0o777 & ~umask``); a failure inside the
+    block removes it and leaves ``out`` as it was.
+
+    Raises
+    ------
+    OutputError
+        The temporary folder cannot be created beside ``out``.
+    """
     out = Path(out)
     check_target(out, force)
-    out.parent.mkdir(parents=True, exist_ok=True)
-    tmp = Path(tempfile.mkdtemp(prefix=f".{out.name}.partial-", dir=out.parent))
-    umask = os.umask(0)
-    os.umask(umask)
-    os.chmod(tmp, 0o777 & ~umask)   # mkdtemp makes it private; a results folder is not
+    try:
+        out.parent.mkdir(parents=True, exist_ok=True)
+        tmp = Path(tempfile.mkdtemp(prefix=f".{out.name}.partial-", dir=out.parent))
+    except OSError as exc:
+        raise OutputError(f"{out}: cannot create the folder ({exc.strerror or exc})") from None
+    os.chmod(tmp, folder_mode())   # mkdtemp makes it private; a results folder is not
     try:
         yield tmp
     except BaseException:
@@ -45,11 +77,3 @@ def staged_folder(out: Path, force: bool = False):
     if out.exists():
         shutil.rmtree(out)
     os.replace(tmp, out)
-
-
-def write_json(path: Path, data) -> None:
-    path.write_text(json.dumps(data, indent=2, sort_keys=False) + "\n", encoding="utf-8")
-
-
-def write_yaml(path: Path, data) -> None:
-    path.write_text(yaml.safe_dump(data, sort_keys=False, allow_unicode=True), encoding="utf-8")

@@ -25,6 +25,7 @@ from monorail_exu.analysis.sperling import sperling_grade, sperling_index, sperl
 from monorail_exu.config.case import Case
 from monorail_exu.files.measurement import write_measurement
 from monorail_exu.files.results import staged_folder, write_json
+from monorail_exu.files.tables import write_columns, write_rows
 from monorail_exu.response import Response
 from monorail_exu.simulation.metrics import oor_frequency_hz
 from monorail_exu.simulation.run import RunResult, simulate_run, track_surfaces_for
@@ -538,21 +539,9 @@ def fig14_plot(rows: list[dict]) -> Figure:
 # ---------------------------------------------------------------------------------------
 def _write_csv(path: Path, rows: list[dict] | dict) -> None:
     if isinstance(rows, dict):   # columns of equal length
-        cols = list(rows)
-        data = np.column_stack([np.asarray(rows[c], dtype=float) for c in cols])
-        np.savetxt(path, data, delimiter=",", header=",".join(cols), comments="", fmt="%.9g")
-        return
-    cols = list(rows[0])
-    lines = [",".join(cols)]
-    for r in rows:
-        lines.append(",".join(_cell(r[c]) for c in cols))
-    path.write_text("\n".join(lines) + "\n", encoding="utf-8")
-
-
-def _cell(v) -> str:
-    if isinstance(v, float):
-        return "" if np.isnan(v) else f"{v:.6g}"
-    return str(v)
+        write_columns(path, rows, fmt="%.9g")
+    else:
+        write_rows(path, rows, float_format="%.6g")
 
 
 def _save(fig: Figure, path: Path) -> None:

@@ -14,7 +14,9 @@ from tqdm.auto import tqdm
 
 from monorail_exu.config.case import Case
 from monorail_exu.files.measurement import write_measurement
-from monorail_exu.files.results import check_target, staged_folder, write_json, write_yaml
+from monorail_exu.files.plain import write_json, write_yaml
+from monorail_exu.files.results import check_target, staged_folder
+from monorail_exu.files.tables import write_columns
 from monorail_exu.inputs.beam import beam_features
 from monorail_exu.inputs.excitation import tabulate_inputs
 from monorail_exu.inputs.track import build_track_surfaces, read_profile_csv
@@ -219,10 +221,7 @@ def write_case_results(result: CaseResult, folder: Path) -> None:
     if case.output.forces:
         (folder / "forces").mkdir()
         for r in result.runs:
-            columns = list(r.forces)
-            data = np.column_stack([r.forces[c] for c in columns])
-            np.savetxt(folder / "forces" / r.name.replace("run_", "forces_"), data, delimiter=",",
-                       header=",".join(columns), comments="", fmt="%.9g")
+            write_columns(folder / "forces" / r.name.replace("run_", "forces_"), r.forces, fmt="%.9g")
     if case.output.plots:
         from monorail_exu.simulation.run_plots import plot_run_spectra
 

@@ -10,7 +10,6 @@ import pytest
 import yaml
 
 from monorail_exu.errors import MeasurementError
-from monorail_exu.files import measurement as mm
 from monorail_exu.files.measurement import (
     MEASUREMENT_FORMAT,
     Measurement,
@@ -599,7 +598,7 @@ def test_interrupted_write_leaves_no_manifest(tmp_path, monkeypatch):
             raise KeyboardInterrupt
         return real(*args, **kwargs)
 
-    monkeypatch.setattr(mm.np, "savetxt", failing)
+    monkeypatch.setattr(np, "savetxt", failing)
     with pytest.raises(KeyboardInterrupt):
         write_measurement(tmp_path, [_response(40.0, seed=3), _response(50.0, seed=3)])
     names = sorted(p.name for p in tmp_path.iterdir())

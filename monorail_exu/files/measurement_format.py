@@ -1,0 +1,218 @@
+"""The ``monorail-measurement/1`` format: its limits, its record, its shared rules.
+
+A measured data set is a folder holding ``manifest.yaml`` and one CSV file per run
+(one constant speed per run); the format is specified in
+``docs/measurement-format.md``. This module holds what the reader
+(:mod:`monorail_exu.files.measurement_reader`) and the writer
+(:mod:`monorail_exu.files.measurement_writer`) share: the limits, the
+:class:`Measurement` record, the channel order and the checks of a time vector.
+
+Conventions of the messages: the header of a run file is line 1, so data row
+``i`` (counted from 0) is line ``i + 2``; manifest keys are written as a path,
+e.g. ``runs[1].speed_kmh``.
+"""
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Iterator
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from monorail_exu.errors import MeasurementError
+from monorail_exu.response import CHANNEL_PATTERN, Response
+
+#: Value of the manifest's ``format`` key.
+MEASUREMENT_FORMAT = "monorail-measurement/1"
+#: File name of the manifest inside the data-set folder.
+MANIFEST_NAME = "manifest.yaml"
+#: Shortest accepted run, in s (n samples times the time step).
+MIN_DURATION_S = 10.0
+#: Lowest accepted sampling rate, in Hz.
+MIN_SAMPLE_RATE_HZ = 100.0
+#: Tolerated timing jitter as a fraction of the time step (strictly below it):
+#: of every step from the median step, or of every time stamp from the uniform grid.
+MAX_JITTER = 0.01
+
+#: Relative slack on the duration and rate limits, so that e.g. exactly 1000
+#: samples at exactly 100 Hz are not rejected because of floating-point rounding.
+LIMIT_RTOL = 1e-9
+
+# Stable column order of written files: body, then place, then axis.
+_BODY_ORDER = {"carbody": 0, "bogie": 1}
+_PLACE_ORDER = {"front": 0, "centre": 1, "rear": 2}
+_AXIS_ORDER = {"x": 0, "y": 1, "z": 2}
+
+# Number formats of written files.  Data: 10 significant digits, i.e. a relative
+# rounding error below 5e-10.  Time: 16 significant digits (relative error below
+# 5e-16), which still prints accumulated grids such as 3 * 0.1 as 0.3.
+_DATA_FMT = "%.10g"
+_TIME_FMT = "%.16g"
+
+
+# ----------------------------------------------------------------------------
+# Data set
+# ----------------------------------------------------------------------------
+
+
+@dataclass
+class Measurement:
+    """A measured data set: the runs of one field test.
+
+    Parameters
+    ----------
+    folder : Path
+        Folder of the data set (the one holding ``manifest.yaml``).
+    runs : list of Response
+        One response per run, in manifest order. ``source`` is
+        ``"measurement"``, ``name`` is the run's file name as written in the
+        manifest (relative to ``folder``), channels are accelerations in m/s^2,
+        time in s, speed in km/h. ``metadata`` holds ``file`` (path of the CSV
+        file, as a string) and ``start_position_m`` (track position at time 0,
+        in m) when the manifest gives it.
+    vehicle : str or None
+        Name of the vehicle the model should use, if the manifest names one.
+    description : str or None
+        Free-text description from the manifest.
+    manifest : dict
+        The manifest as parsed, unknown keys included.
+    """
+
+    folder: Path
+    runs: list[Response]
+    vehicle: str | None = None
+    description: str | None = None
+    manifest: dict = field(default_factory=dict)
+
+    @property
+    def speeds_kmh(self) -> list[float]:
+        """Running speed of every run in km/h, in run order."""
+        return [float(r.speed_kmh) for r in self.runs]
+
+    def __iter__(self) -> Iterator[Response]:
+        return iter(self.runs)
+
+    def __len__(self) -> int:
+        return len(self.runs)
+
+
+# ----------------------------------------------------------------------------
+# Helpers shared by reader and writer
+# ----------------------------------------------------------------------------
+
+
+def format_number(x: float) -> str:
+    """Format a number for a message: up to 6 significant digits, '50.0' not '50'."""
+    s = f"{float(x):.6g}"
+    if s.lstrip("+-").isdigit():
+        s += ".0"
+    return s
+
+
+def format_value(x: float) -> str:
+    """Format a data value for a message exactly (shortest round-trip form)."""
+    return repr(float(x))
+
+
+def is_number(value: Any) -> bool:
+    """True for int/float (numpy scalars included) but not for bool."""
+    if isinstance(value, (bool, np.bool_)):
+        return False
+    return isinstance(value, (int, float, np.integer, np.floating))
+
+
+def channel_sort_key(name: str) -> tuple[int, int, int]:
+    m = CHANNEL_PATTERN.match(name)
+    assert m is not None
+    body, place, axis = m.groups()
+    return _BODY_ORDER[body], _PLACE_ORDER[place], _AXIS_ORDER[axis]
+
+
+def has_carbody_z(names) -> bool:
+    """True if one of ``names`` is a ``carbody_*_z`` channel."""
+    for name in names:
+        m = CHANNEL_PATTERN.match(name)
+        if m is not None and m.group(1) == "carbody" and m.group(3) == "z":
+            return True
+    return False
+
+
+def _grid_deviation(t: np.ndarray) -> float:
+    """Largest distance of a time stamp from the least-squares uniform grid, in steps."""
+    i = np.arange(t.size, dtype=np.float64)
+    i -= i.mean()
+    tc = t - t.mean()
+    step = float(np.dot(i, tc) / np.dot(i, i))
+    if not step > 0.0:
+        return math.inf
+    return float(np.max(np.abs(tc - step * i))) / step
+
+
+def check_time(t: np.ndarray, label: str, where: Callable[[int], str]) -> tuple[float, float]:
+    """Check a time vector against the format's rules.
+
+    Parameters
+    ----------
+    t : ndarray, shape (n,)
+        Time in s, finite.
+    label : str
+        File name that prefixes every message.
+    where : callable
+        Maps a sample index to its location, e.g. ``lambda i: f"line {i + 2}"``.
+
+    Returns
+    -------
+    step : float
+        Mean time step in s.
+    rate : float
+        Sampling rate in Hz (inverse of the mean step).
+
+    Raises
+    ------
+    MeasurementError
+        Time not increasing or not uniform, sampling rate below 100 Hz, fewer
+        than 10 s of data.
+    """
+    n = t.size
+    if n < 2:
+        raise MeasurementError(
+            f"{label}: {where(max(n - 1, 0))}, column 'time': {n} sample(s), "
+            "at least 2 needed to determine the time step"
+        )
+    dt = np.diff(t)
+    bad = np.flatnonzero(~(dt > 0.0))
+    if bad.size:
+        i = int(bad[0]) + 1
+        raise MeasurementError(
+            f"{label}: {where(i)}, column 'time': time not increasing "
+            f"({format_value(t[i])} after {format_value(t[i - 1])})"
+        )
+    # Uniform sampling, jitter below 1 % of the step tolerated. "Jitter" is read
+    # both ways: every step within 1 % of the nominal (median) step, or every
+    # time stamp within 1 % of a step from the least-squares uniform grid.
+    nominal = float(np.median(dt))
+    dev = np.abs(dt - nominal)
+    bad = np.flatnonzero(dev >= MAX_JITTER * nominal)
+    if bad.size and _grid_deviation(t) >= MAX_JITTER:
+        k = int(bad[0])
+        i = k + 1
+        raise MeasurementError(
+            f"{label}: {where(i)}, column 'time': time not uniform (step {format_number(dt[k])} s "
+            f"from {format_value(t[i - 1])} to {format_value(t[i])}, nominal step {format_number(nominal)} s: "
+            f"deviation {format_number(100.0 * dev[k] / nominal)} %, jitter below "
+            f"{MAX_JITTER * 100.0:g} % of the step tolerated)"
+        )
+    step = float(t[-1] - t[0]) / (n - 1)
+    rate = 1.0 / step
+    if rate < MIN_SAMPLE_RATE_HZ * (1.0 - LIMIT_RTOL):
+        raise MeasurementError(
+            f"{label}: sampling rate {format_number(rate)} Hz, at least {MIN_SAMPLE_RATE_HZ:g} Hz required"
+        )
+    duration = n * step
+    if duration < MIN_DURATION_S * (1.0 - LIMIT_RTOL):
+        raise MeasurementError(
+            f"{label}: {format_number(duration)} s of data, at least {MIN_DURATION_S:g} s required"
+        )
+    return step, rate

@@ -1,0 +1,393 @@
+"""Reader of measured data sets (format ``monorail-measurement/1``).
+
+:func:`read_measurement` enforces every rejection rule of
+``docs/measurement-format.md`` and raises :class:`~monorail_exu.errors.MeasurementError`
+with a one-line message naming the file and the line, column or key concerned.
+"""
+from __future__ import annotations
+
+import io
+import logging
+import math
+import os
+import re
+import warnings
+from pathlib import Path, PurePosixPath, PureWindowsPath
+from typing import Any
+
+import numpy as np
+import yaml
+
+from monorail_exu.errors import MeasurementError
+from monorail_exu.files.measurement_format import (
+    MANIFEST_NAME,
+    MEASUREMENT_FORMAT,
+    Measurement,
+    check_time,
+    format_value,
+    has_carbody_z,
+    is_number,
+)
+from monorail_exu.response import Response, is_channel_name
+
+__all__ = ["read_measurement"]
+
+log = logging.getLogger(__name__)
+
+# Strict decimal number (what the fall-back parser accepts): no '_', no hex.
+_NUMBER = re.compile(
+    r"[+-]?(?:\d+\.?\d*(?:[eE][+-]?\d+)?|\.\d+(?:[eE][+-]?\d+)?|nan|inf|infinity)",
+    re.IGNORECASE,
+)
+_NAN_TEXT = {"nan", "+nan", "-nan"}
+
+
+def _decode(path: Path, label: str) -> str:
+    """Read a text file as UTF-8 (an optional BOM is dropped), newlines normalised."""
+    data = path.read_bytes()
+    try:
+        text = data.decode("utf-8-sig")
+    except UnicodeDecodeError as exc:
+        line = data[: exc.start].count(b"\n") + 1
+        raise MeasurementError(f"{label}: line {line}: not UTF-8 text ({exc.reason})") from None
+    if "\r" in text:
+        text = text.replace("\r\n", "\n").replace("\r", "\n")
+    return text
+
+
+def _load_manifest(folder: Path) -> dict:
+    path = folder / MANIFEST_NAME
+    if not folder.is_dir():
+        raise MeasurementError(f"{MANIFEST_NAME}: data-set folder {str(folder)!r} not found")
+    if not path.is_file():
+        raise MeasurementError(f"{MANIFEST_NAME}: missing in folder {str(folder)!r}")
+    text = _decode(path, MANIFEST_NAME)
+    try:
+        raw = yaml.safe_load(text)
+    except yaml.YAMLError as exc:
+        mark = getattr(exc, "problem_mark", None)
+        where = f"line {mark.line + 1}: " if mark is not None else ""
+        problem = getattr(exc, "problem", None) or str(exc).splitlines()[0]
+        raise MeasurementError(f"{MANIFEST_NAME}: {where}invalid YAML ({problem})") from None
+    if not isinstance(raw, dict):
+        raise MeasurementError(
+            f"{MANIFEST_NAME}: top level must be a mapping with 'format' and 'runs', "
+            f"got {type(raw).__name__}"
+        )
+    return raw
+
+
+def _manifest_number(entry: dict, key: str, where: str, required: bool) -> float | None:
+    """A finite number from a manifest entry, or None when absent and optional."""
+    if key not in entry or entry[key] is None:
+        if required:
+            raise MeasurementError(f"{MANIFEST_NAME}: {where}.{key}: missing")
+        return None
+    value = entry[key]
+    if not is_number(value):
+        raise MeasurementError(
+            f"{MANIFEST_NAME}: {where}.{key}: must be a number, got {value!r}"
+        )
+    value = float(value)
+    if not math.isfinite(value):
+        raise MeasurementError(
+            f"{MANIFEST_NAME}: {where}.{key}: must be a finite number, got {value!r}"
+        )
+    return value
+
+
+def _leaves_folder(file: str) -> bool:
+    """True if a manifest's file path is absolute or climbs out of the folder."""
+    posix, windows = PurePosixPath(file), PureWindowsPath(file)
+    return (posix.is_absolute() or windows.is_absolute() or bool(windows.drive)
+            or ".." in posix.parts or ".." in windows.parts)
+
+
+def _parse_manifest(raw: dict) -> tuple[list[dict], str | None, str | None]:
+    """Validate the manifest; return the run entries, the vehicle and the description."""
+    if "format" not in raw:
+        raise MeasurementError(
+            f"{MANIFEST_NAME}: format: missing, expected {MEASUREMENT_FORMAT!r}"
+        )
+    if raw["format"] != MEASUREMENT_FORMAT:
+        raise MeasurementError(
+            f"{MANIFEST_NAME}: format: unknown format {raw['format']!r}, "
+            f"expected {MEASUREMENT_FORMAT!r}"
+        )
+
+    vehicle = raw.get("vehicle")
+    if vehicle is not None and not isinstance(vehicle, str):
+        raise MeasurementError(
+            f"{MANIFEST_NAME}: vehicle: must be a string (a vehicle name), got {vehicle!r}"
+        )
+    description = raw.get("description")
+    if description is not None and not isinstance(description, str):
+        description = str(description)  # free text: a bare number or date is text too
+
+    if "runs" not in raw or raw["runs"] is None:
+        raise MeasurementError(f"{MANIFEST_NAME}: runs: missing")
+    runs = raw["runs"]
+    if not isinstance(runs, list) or not runs:
+        raise MeasurementError(
+            f"{MANIFEST_NAME}: runs: must be a non-empty list of runs, got {runs!r}"
+        )
+
+    entries = []
+    for k, entry in enumerate(runs):
+        where = f"runs[{k}]"
+        if not isinstance(entry, dict):
+            raise MeasurementError(
+                f"{MANIFEST_NAME}: {where}: must be a mapping with 'file' and 'speed_kmh', "
+                f"got {entry!r}"
+            )
+        if "file" not in entry or entry["file"] is None:
+            raise MeasurementError(f"{MANIFEST_NAME}: {where}.file: missing")
+        file = entry["file"]
+        if not isinstance(file, str):
+            raise MeasurementError(
+                f"{MANIFEST_NAME}: {where}.file: must be a string, got {file!r}"
+            )
+        if not file.strip():
+            raise MeasurementError(f"{MANIFEST_NAME}: {where}.file: empty file name")
+        if _leaves_folder(file):
+            raise MeasurementError(
+                f"{MANIFEST_NAME}: {where}.file: {file!r} is not a path inside the data-set folder "
+                "(absolute paths and '..' are refused)"
+            )
+        speed = _manifest_number(entry, "speed_kmh", where, required=True)
+        if speed <= 0.0:
+            raise MeasurementError(
+                f"{MANIFEST_NAME}: {where}.speed_kmh: must be > 0, got {format_value(speed)}"
+            )
+        start = _manifest_number(entry, "start_position_m", where, required=False)
+        entries.append({"file": file, "speed_kmh": speed, "start_position_m": start})
+    return entries, vehicle, description
+
+
+def _cell_problem(text: str) -> str | None:
+    """Why a cell is not a number, or None if it parses."""
+    s = text.strip()
+    if not s:
+        return "empty cell"
+    if _NUMBER.fullmatch(s) is None:
+        return f"non-numeric value {s!r}"
+    return None
+
+
+def _parse_slow(lines: list[str], cols: list[int], header: list[str], label: str) -> np.ndarray:
+    """Parse the columns ``cols`` block by block, cell by cell where a block fails.
+
+    Raises on the first empty, non-numeric or non-finite cell in file order
+    (line by line, left to right); returns the values if there is none.
+    """
+    out = np.empty((len(lines), len(cols)))
+    block = 4096
+    for start in range(0, len(lines), block):
+        chunk = lines[start : start + block]
+        fast = _loadtxt("\n".join(chunk), cols, (len(chunk), len(cols)))
+        if fast is not None and np.isfinite(fast).all():
+            out[start : start + len(chunk)] = fast
+            continue
+        for i, line in enumerate(chunk, start):
+            fields = line.split(",")
+            for c, j in enumerate(cols):
+                problem = _cell_problem(fields[j])
+                if problem is None:
+                    out[i, c] = value = float(fields[j])
+                    if math.isnan(value):
+                        problem = "NaN"
+                    elif math.isinf(value):
+                        problem = f"non-finite value {fields[j].strip()!r}"
+                if problem is not None:
+                    raise MeasurementError(
+                        f"{label}: column {header[j]!r}, line {i + 2}: {problem}"
+                    )
+    return out
+
+
+def _loadtxt(body: str, usecols: list[int] | None, shape: tuple[int, int]) -> np.ndarray | None:
+    """Fast C parse of the data rows; None if it fails or skipped a line."""
+    try:
+        values = np.loadtxt(
+            io.StringIO(body), delimiter=",", usecols=usecols, dtype=np.float64,
+            comments=None, ndmin=2,
+        )
+    except ValueError:
+        return None
+    # loadtxt skips blank lines silently: a row count off means a bad line.
+    return values if values.shape == shape else None
+
+
+def _check_field_counts(lines: list[str], ncol: int, label: str) -> None:
+    commas = np.fromiter((line.count(",") for line in lines), dtype=np.int64, count=len(lines))
+    bad = np.flatnonzero(commas != ncol - 1)
+    if bad.size:
+        i = int(bad[0])
+        if not lines[i].strip():
+            raise MeasurementError(f"{label}: line {i + 2}: empty line")
+        raise MeasurementError(
+            f"{label}: line {i + 2}: {int(commas[i]) + 1} fields, the header has {ncol}"
+        )
+
+
+def _check_ignored_cells(lines: list[str], cols: list[int], header: list[str], label: str) -> None:
+    """Ignored columns are not parsed, but an empty or NaN cell is an error there too."""
+    for i, line in enumerate(lines):
+        fields = line.split(",")
+        for j in cols:
+            s = fields[j].strip()
+            if not s or s.lower() in _NAN_TEXT:
+                what = "NaN" if s else "empty cell"
+                raise MeasurementError(f"{label}: column {header[j]!r}, line {i + 2}: {what}")
+
+
+def _read_run_file(path: Path, label: str) -> tuple[np.ndarray, dict[str, np.ndarray]]:
+    """Parse and validate one run file; return time in s and channels in m/s^2."""
+    text = _decode(path, label)
+    cut = text.find("\n")
+    header_line, body = (text, "") if cut < 0 else (text[:cut], text[cut + 1 :])
+    if not header_line.strip():
+        raise MeasurementError(f"{label}: line 1: empty header, expected 'time' and channels")
+
+    # -- header ------------------------------------------------------------
+    header = [h.strip() for h in header_line.split(",")]
+    ncol = len(header)
+    seen: dict[str, int] = {}
+    for j, name in enumerate(header):
+        if (name == "time" or is_channel_name(name)) and name in seen:
+            raise MeasurementError(
+                f"{label}: line 1, column {name!r}: duplicate column "
+                f"(fields {seen[name] + 1} and {j + 1})"
+            )
+        seen.setdefault(name, j)
+    if "time" not in seen:
+        raise MeasurementError(
+            f"{label}: line 1: no 'time' column (header: {header_line.strip()!r})"
+        )
+    channel_cols = [j for j, name in enumerate(header) if is_channel_name(name)]
+    ignored_cols = [
+        j for j, name in enumerate(header) if name != "time" and not is_channel_name(name)
+    ]
+    for j in ignored_cols:
+        msg = (
+            f"{label}: line 1, column {header[j]!r} (field {j + 1}): not a channel name "
+            "<body>_<place>_<axis>, column ignored"
+        )
+        log.warning(msg)
+        warnings.warn(msg, UserWarning, stacklevel=3)
+    if not has_carbody_z(header[j] for j in channel_cols):
+        raise MeasurementError(
+            f"{label}: line 1: no carbody_*_z channel (columns: {', '.join(header)})"
+        )
+
+    # -- data rows ---------------------------------------------------------
+    body = body.rstrip()  # trailing newline(s) / blank lines at the end of the file
+    if not body:
+        raise MeasurementError(f"{label}: line 2: no data rows after the header")
+    nrow = body.count("\n") + 1
+    used = [seen["time"], *channel_cols]
+    values = None
+    if not ignored_cols:
+        # Fast path: the C parser checks the field count of every row itself.
+        full = _loadtxt(body, None, (nrow, ncol))
+        if full is not None:
+            values = full[:, used]
+    if values is None or ignored_cols:
+        # Ignored columns, or something is wrong: find it line by line.
+        lines = body.split("\n")
+        _check_field_counts(lines, ncol, label)
+        if values is None:
+            values = _loadtxt(body, used, (nrow, len(used)))
+        if values is None:
+            values = _parse_slow(lines, used, header, label)
+        if ignored_cols:
+            _check_ignored_cells(lines, ignored_cols, header, label)
+    nonfinite = ~np.isfinite(values)
+    if nonfinite.any():
+        i, c = (int(v) for v in np.argwhere(nonfinite)[0])  # the first in file order
+        x = values[i, c]
+        what = "NaN" if np.isnan(x) else f"non-finite value {format_value(x)!r}"
+        raise MeasurementError(f"{label}: column {header[used[c]]!r}, line {i + 2}: {what}")
+
+    # -- time --------------------------------------------------------------
+    t = np.ascontiguousarray(values[:, 0])
+    check_time(t, label, lambda i: f"line {i + 2}")
+    channels = {
+        header[j]: np.ascontiguousarray(values[:, c + 1]) for c, j in enumerate(channel_cols)
+    }
+    return t, channels
+
+
+def read_measurement(folder: str | os.PathLike) -> Measurement:
+    """Read and validate a measured data set (format ``monorail-measurement/1``).
+
+    Parameters
+    ----------
+    folder : str or path-like
+        Folder holding ``manifest.yaml`` and the run files (a path to the
+        ``manifest.yaml`` itself is accepted too).
+
+    Returns
+    -------
+    Measurement
+        The runs in manifest order: time in s, channels (accelerations in
+        m/s^2, gravity removed) as float64 arrays, speed in km/h. Columns whose
+        names do not follow ``<body>_<place>_<axis>`` are left out.
+
+    Raises
+    ------
+    MeasurementError
+        On the first violation of the format, with a one-line message naming
+        the file and the line, column or manifest key: missing manifest or run
+        file; missing or unknown ``format``; ``runs`` not a non-empty list; a
+        ``file`` that is missing or not a string; a missing, non-numeric or
+        non-positive ``speed_kmh``; a ``time`` column that is missing,
+        non-numeric, not increasing or not uniform (jitter below 1 % of the
+        step is tolerated: either every step deviates from the median step by
+        less than 1 %, or every time stamp lies within 1 % of a step from the
+        least-squares uniform grid); empty, non-numeric or NaN cells; a row
+        with the wrong number of fields; a sampling rate below 100 Hz; fewer
+        than 10 s of data (n samples times the mean step); no ``carbody_*_z``
+        channel.
+
+    Warns
+    -----
+    UserWarning
+        For every column whose name is neither ``time`` nor a channel name; the
+        column is ignored (the warning is logged too).
+
+    Notes
+    -----
+    Unknown manifest keys are allowed and kept in :attr:`Measurement.manifest`.
+    """
+    folder = Path(folder)
+    if folder.name == MANIFEST_NAME and folder.is_file():
+        folder = folder.parent
+    raw = _load_manifest(folder)
+    entries, vehicle, description = _parse_manifest(raw)
+
+    runs = []
+    for k, entry in enumerate(entries):
+        file = entry["file"]
+        path = folder / file
+        if not path.is_file():
+            what = "not a file" if path.exists() else "run file missing"
+            raise MeasurementError(f"{file}: {what} (listed in {MANIFEST_NAME} runs[{k}].file)")
+        t, channels = _read_run_file(path, file)
+        metadata: dict[str, Any] = {"file": str(path)}
+        if entry["start_position_m"] is not None:
+            metadata["start_position_m"] = entry["start_position_m"]
+        runs.append(
+            Response(
+                time=t,
+                channels=channels,
+                speed_kmh=entry["speed_kmh"],
+                source="measurement",
+                name=file,
+                metadata=metadata,
+            )
+        )
+        log.debug("read %s: %d samples, %d channels", file, t.size, len(channels))
+    return Measurement(
+        folder=folder, runs=runs, vehicle=vehicle, description=description, manifest=raw
+    )

@@ -1,0 +1,217 @@
+"""Writer of measured data sets (format ``monorail-measurement/1``).
+
+:func:`write_measurement` writes a data set that
+:func:`~monorail_exu.files.measurement_reader.read_measurement` reads back to the
+same :class:`~monorail_exu.response.Response` data; it refuses, before writing
+anything, runs the reader would refuse.
+"""
+from __future__ import annotations
+
+import logging
+import math
+import os
+from pathlib import Path, PurePosixPath
+from typing import Any
+
+import numpy as np
+
+from monorail_exu.errors import MeasurementError
+from monorail_exu.files.atomic import atomic_write_text, fsync_folder
+from monorail_exu.files.measurement_format import (
+    MANIFEST_NAME,
+    MEASUREMENT_FORMAT,
+    channel_sort_key,
+    check_time,
+    has_carbody_z,
+    is_number,
+)
+from monorail_exu.files.plain import yaml_text
+from monorail_exu.files.tables import write_columns
+from monorail_exu.response import Response, is_channel_name
+
+__all__ = ["write_measurement"]
+
+log = logging.getLogger(__name__)
+
+
+# Number formats of written files.  Data: 10 significant digits, i.e. a relative
+# rounding error below 5e-10.  Time: 16 significant digits (relative error below
+# 5e-16), which still prints accumulated grids such as 3 * 0.1 as 0.3.
+_DATA_FMT = "%.10g"
+_TIME_FMT = "%.16g"
+
+
+def _run_file_names(runs: list[Response]) -> list[str]:
+    """File name of every run: its name if it ends with .csv, else run_<speed>kmh.csv."""
+    names: list[str | None] = []
+    taken: set[str] = set()
+    for k, r in enumerate(runs):
+        name = r.name if isinstance(r.name, str) and r.name.lower().endswith(".csv") else None
+        if name is not None:
+            p = PurePosixPath(name.replace("\\", "/"))
+            if p.is_absolute() or ".." in p.parts or name.startswith(("/", "\\")) or ":" in name:
+                raise MeasurementError(
+                    f"runs[{k}]: name {name!r}: must be a file name relative to the folder"
+                )
+            name = str(p)
+            if name in taken:
+                raise MeasurementError(f"runs[{k}]: name {name!r}: used by another run")
+            taken.add(name)
+        names.append(name)
+    for k, r in enumerate(runs):
+        if names[k] is None:
+            base = f"run_{float(r.speed_kmh):g}kmh"
+            name, n = f"{base}.csv", 2
+            while name in taken:  # two unnamed runs at one speed
+                name, n = f"{base}_{n}.csv", n + 1
+            taken.add(name)
+            names[k] = name
+    return names  # type: ignore[return-value]
+
+
+def _check_response(r: Response, label: str) -> tuple[np.ndarray, np.ndarray, list[str]]:
+    """Validate a response for writing; return time, data matrix and channel order."""
+    start = r.metadata.get("start_position_m") if r.metadata else None
+    if start is not None and (not is_number(start) or not math.isfinite(float(start))):
+        raise MeasurementError(
+            f"{label}: metadata start_position_m must be a finite number, got {start!r}"
+        )
+    t = np.asarray(r.time, dtype=np.float64)
+    if t.ndim != 1:
+        raise MeasurementError(f"{label}: column 'time': must be one-dimensional, shape {t.shape}")
+    bad = np.flatnonzero(~np.isfinite(t))
+    if bad.size:
+        raise MeasurementError(f"{label}: column 'time', sample {int(bad[0])}: non-finite value")
+    for name in r.channels:
+        if not isinstance(name, str) or not is_channel_name(name):
+            raise MeasurementError(
+                f"{label}: column {name!r}: not a channel name <body>_<place>_<axis>"
+            )
+    if not has_carbody_z(r.channels):
+        raise MeasurementError(
+            f"{label}: no carbody_*_z channel (channels: {', '.join(r.channels)})"
+        )
+    order = sorted(r.channels, key=channel_sort_key)
+    data = np.empty((t.size, len(order)))
+    for c, name in enumerate(order):
+        x = np.asarray(r.channels[name], dtype=np.float64)
+        if x.shape != t.shape:
+            raise MeasurementError(
+                f"{label}: column {name!r}: {x.shape} samples, time has {t.shape}"
+            )
+        bad = np.flatnonzero(~np.isfinite(x))
+        if bad.size:
+            what = "NaN" if np.isnan(x[bad[0]]) else "non-finite value"
+            raise MeasurementError(f"{label}: column {name!r}, sample {int(bad[0])}: {what}")
+        data[:, c] = x
+    check_time(t, label, lambda i: f"sample {i}")
+    return t, data, order
+
+
+
+def write_measurement(
+    folder: str | os.PathLike,
+    runs: list[Response],
+    vehicle: str | None = None,
+    description: str | None = None,
+    extra_manifest: dict | None = None,
+) -> Path:
+    """Write runs as a measured data set (format ``monorail-measurement/1``).
+
+    Parameters
+    ----------
+    folder : str or path-like
+        Target folder, created if needed.
+    runs : list of Response
+        Runs to write: time in s (uniform, at least 100 Hz, at least 10 s),
+        channels in m/s^2 named ``<body>_<place>_<axis>`` with at least one
+        ``carbody_*_z``, speed in km/h (> 0). ``metadata["start_position_m"]``
+        (track position at time 0, in m) goes into the manifest when present.
+    vehicle : str, optional
+        Vehicle name written to the manifest.
+    description : str, optional
+        Free-text description written to the manifest.
+    extra_manifest : dict, optional
+        Further top-level manifest keys (notes, ...). It must not contain
+        ``format``, ``runs``, ``vehicle`` or ``description``.
+
+    Returns
+    -------
+    Path
+        The data-set folder (what :func:`read_measurement` takes).
+
+    Raises
+    ------
+    MeasurementError
+        If a run would not be readable back (same rules as the reader), if two
+        runs share a file name, or if ``extra_manifest`` holds a reserved key.
+        Nothing is written in that case.
+
+    Notes
+    -----
+    File names: ``response.name`` if it ends with ``.csv``, else
+    ``run_{speed_kmh:g}kmh.csv`` (``_2``, ``_3``, ... appended when two unnamed
+    runs share a speed). Columns: ``time``, then the channels sorted by body
+    (carbody, bogie), place (front, centre, rear) and axis (x, y, z). Data are
+    written with 10 significant digits (relative error below 5e-10), time with
+    16.
+
+    Every file is written to a temporary name in the folder and moved into
+    place with :func:`os.replace`; an existing manifest is removed before the
+    first run file is replaced and the new manifest is written last, so an
+    interrupted write leaves either no manifest or a complete data set.
+    """
+    folder = Path(folder)
+    runs = list(runs)
+    if not runs:
+        raise MeasurementError("runs: at least one run is required")
+    for k, r in enumerate(runs):
+        if not isinstance(r, Response):
+            raise MeasurementError(f"runs[{k}]: must be a Response, got {type(r).__name__}")
+    extra = dict(extra_manifest or {})
+    reserved = {"format", "runs", "vehicle", "description"} & set(extra)
+    if reserved:
+        raise MeasurementError(
+            f"extra_manifest: key(s) {', '.join(sorted(reserved))} "
+            "are written by write_measurement"
+        )
+    if vehicle is not None and not isinstance(vehicle, str):
+        raise MeasurementError(f"vehicle: must be a string, got {vehicle!r}")
+
+    # Validate everything before touching the disk.
+    for k, r in enumerate(runs):
+        speed = r.speed_kmh
+        if not is_number(speed) or not math.isfinite(float(speed)) or float(speed) <= 0.0:
+            raise MeasurementError(
+                f"runs[{k}] ({r.name or 'unnamed'}): speed_kmh must be a finite number > 0, "
+                f"got {speed!r}"
+            )
+    names = _run_file_names(runs)
+    prepared = [_check_response(r, name) for r, name in zip(runs, names)]
+
+    manifest: dict[str, Any] = {"format": MEASUREMENT_FORMAT}
+    if description is not None:
+        manifest["description"] = str(description)
+    if vehicle is not None:
+        manifest["vehicle"] = vehicle
+    manifest.update(extra)
+    manifest["runs"] = []
+    for r, name in zip(runs, names):
+        entry: dict[str, Any] = {"file": name, "speed_kmh": float(r.speed_kmh)}
+        start = r.metadata.get("start_position_m") if r.metadata else None
+        if start is not None:
+            entry["start_position_m"] = float(start)
+        manifest["runs"].append(entry)
+    manifest_text = yaml_text(manifest)
+
+    folder.mkdir(parents=True, exist_ok=True)
+    manifest_path = folder / MANIFEST_NAME
+    if manifest_path.exists():
+        manifest_path.unlink()  # never an old manifest over a half-replaced set
+    for name, (t, data, order) in zip(names, prepared):
+        columns = {"time": t, **{ch: data[:, c] for c, ch in enumerate(order)}}
+        write_columns(folder / name, columns, fmt=[_TIME_FMT] + [_DATA_FMT] * len(order))
+        log.debug("wrote %s: %d samples, %d channels", name, t.size, len(order))
+    atomic_write_text(manifest_path, manifest_text)
+    fsync_folder(folder)
+    return folder
