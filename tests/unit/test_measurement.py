@@ -286,6 +286,27 @@ def test_file_not_a_string(tmp_path, file):
     assert msg.startswith("manifest.yaml: runs[0].file: must be a string")
 
 
+@pytest.mark.parametrize("where", ["../outside.csv", "absolute", "sub/../../outside.csv", "C:\\outside.csv"])
+def test_file_outside_the_folder_refused(tmp_path, where):
+    outside = tmp_path / "outside.csv"
+    t = _time()
+    outside.write_text(_csv_text(t, _columns(t)))
+    file = str(outside) if where == "absolute" else where
+    folder = tmp_path / "set"
+    folder.mkdir()
+    msg = _error(_make(folder, manifest=_manifest([{"file": file, "speed_kmh": 40.0}])))
+    assert msg == (f"manifest.yaml: runs[0].file: {file!r} is not a path inside the data-set folder "
+                   "(absolute paths and '..' are refused)")
+
+
+def test_file_in_a_subfolder_accepted(tmp_path):
+    t = _time()
+    (tmp_path / "sub").mkdir()
+    (tmp_path / "sub" / "a.csv").write_text(_csv_text(t, _columns(t)))
+    folder = _make(tmp_path, manifest=_manifest([{"file": "sub/a.csv", "speed_kmh": 40.0}]))
+    assert read_measurement(folder).runs[0].name == "sub/a.csv"
+
+
 def test_file_missing_key(tmp_path):
     man = _manifest([{"speed_kmh": 40.0}])
     assert _error(_make(tmp_path, manifest=man)) == "manifest.yaml: runs[0].file: missing"

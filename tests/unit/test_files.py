@@ -1,0 +1,85 @@
+"""The file-writing layer: atomic writes with the user's umask, one plain-value rule, CSV tables."""
+import json
+import math
+import os
+import stat
+from pathlib import Path
+
+import numpy as np
+import pytest
+import yaml
+
+from monorail_exu.errors import CaseError, OutputError
+from monorail_exu.files.atomic import atomic_write, atomic_write_text
+from monorail_exu.files.plain import json_text, plain, write_json, write_yaml, yaml_text
+from monorail_exu.files.results import check_target, staged_folder
+from monorail_exu.files.tables import write_columns, write_rows
+
+
+@pytest.fixture
+def umask_022():
+    old = os.umask(0o022)
+    yield
+    os.umask(old)
+
+
+def _mode(path: Path) -> int:
+    return stat.S_IMODE(path.stat().st_mode)
+
+
+def test_atomic_files_get_the_users_umask(tmp_path, umask_022):
+    written = [atomic_write_text(tmp_path / "a.txt", "x\n"),
+               write_columns(tmp_path / "b.csv", {"t": [0.0, 1.0]}),
+               write_rows(tmp_path / "c.csv", [{"k": 1}])]
+    write_json(tmp_path / "d.json", {"a": 1})
+    write_yaml(tmp_path / "e.yaml", {"a": 1})
+    written += [tmp_path / "d.json", tmp_path / "e.yaml"]
+    assert [oct(_mode(p)) for p in written] == [oct(0o644)] * len(written)
+    with staged_folder(tmp_path / "out") as tmp:
+        atomic_write_text(tmp / "f.txt", "y")
+    assert _mode(tmp_path / "out") == 0o755 and _mode(tmp_path / "out" / "f.txt") == 0o644
+
+
+def test_atomic_write_failure_leaves_the_old_file_and_no_temporary(tmp_path):
+    target = atomic_write_text(tmp_path / "a.txt", "old\n")
+
+    def failing(fh):
+        fh.write("half")
+        raise RuntimeError("disk full")
+
+    with pytest.raises(RuntimeError):
+        atomic_write(target, failing)
+    assert target.read_text() == "old\n"
+    assert [p.name for p in tmp_path.iterdir()] == ["a.txt"]
+
+
+def test_plain_rule_is_the_same_for_json_and_yaml():
+    data = {1: np.float64(2.5), "arr": np.array([1, 2]), "t": (np.int64(3), np.bool_(True)),
+            "nan": float("nan"), "inf": np.float64(-np.inf), "path": Path("a/b")}
+    expected = {"1": 2.5, "arr": [1, 2], "t": [3, True], "nan": None, "inf": None, "path": "a/b"}
+    assert plain(data) == expected
+    assert type(plain(np.int64(3))) is int and type(plain(np.float32(0.5))) is float
+    assert json.loads(json_text(data)) == expected
+    assert yaml.safe_load(yaml_text(data)) == expected
+    assert "NaN" not in json_text(data) and ".nan" not in yaml_text(data)
+
+
+def test_tables_format(tmp_path):
+    p = write_columns(tmp_path / "a.csv", {"f": [0.5, 1.0], "s": [1e-3, 2.0]}, fmt=("%.3f", "%.2e"))
+    assert p.read_text() == "f,s\n0.500,1.00e-03\n1.000,2.00e+00\n"
+    p = write_rows(tmp_path / "b.csv", [{"v": 40, "x": 1.234567891, "n": math.nan, "w": None, "s": "ok"}])
+    assert p.read_text() == "v,x,n,w,s\n40,1.23457,,,ok\n"
+
+
+def test_check_target_refuses_folders_that_cannot_be_written(tmp_path):
+    blocker = tmp_path / "file"
+    blocker.write_text("x")
+    with pytest.raises(OutputError, match="is a file, not a folder"):
+        check_target(blocker / "sub" / "out", force=False)
+    with pytest.raises(OutputError, match="exists and is not a folder"):
+        check_target(blocker, force=True)
+    (tmp_path / "full").mkdir()
+    (tmp_path / "full" / "x").write_text("x")
+    with pytest.raises(CaseError, match="not empty"):
+        check_target(tmp_path / "full", force=False)
+    check_target(tmp_path / "new" / "deeper", force=False)   # creatable: fine
