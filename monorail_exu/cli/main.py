@@ -1,7 +1,10 @@
 """Command line: ``monorail-exu run | modes | validate | ...``; a thin layer on the orchestrators.
 
-Bad input is reported as one line per problem (file and key path) with exit status
-2 and no traceback (``--debug`` shows it); a run that fails exits with status 1.
+Bad input (any :class:`~monorail_exu.errors.MonorailError`) is reported as one line
+per problem (file and key path) with exit status 2 and no traceback (``--debug``
+shows it); a run whose time integration fails (:class:`~monorail_exu.errors.SolverError`)
+exits with status 1. Warnings the toolkit logs (logger ``monorail_exu``, WARNING
+and above) are shown as one line each on stderr: ``warning: ...``.
 """
 from __future__ import annotations
 
@@ -10,9 +13,34 @@ import json
 import logging
 import sys
 
-from monorail_exu.errors import CaseError, MeasurementError, SolverError
+from monorail_exu.errors import MonorailError, SolverError, UsageError
 
 log = logging.getLogger("monorail_exu")
+
+
+class _StderrLines(logging.Handler):
+    """Log records as ``level: message``, one line each, on the current ``sys.stderr``."""
+
+    def __init__(self, debug: bool):
+        super().__init__(logging.DEBUG if debug else logging.WARNING)
+        self.debug = debug
+
+    def emit(self, record: logging.LogRecord) -> None:
+        try:
+            message = "; ".join(line for line in record.getMessage().splitlines() if line.strip())
+            where = f"{record.name}: " if self.debug else ""
+            sys.stderr.write(f"{record.levelname.lower()}: {where}{message}\n")
+        except Exception:
+            self.handleError(record)
+
+
+def show_toolkit_log(debug: bool = False) -> None:
+    """Show the toolkit's log records on stderr: WARNING and above, everything with ``debug``."""
+    for handler in [h for h in log.handlers if isinstance(h, _StderrLines)]:
+        log.removeHandler(handler)
+    log.addHandler(_StderrLines(debug))
+    if debug:
+        log.setLevel(logging.DEBUG)
 
 
 def _case(args):
@@ -44,7 +72,7 @@ def cmd_modes(args) -> int:
     speed = args.speed if args.speed is not None else case.run.speeds_kmh[0]
     lo, hi = case.vehicle.speed_range_kmh
     if not lo <= speed <= hi:
-        raise CaseError(f"--speed: {speed:g} km/h is outside the vehicle's range {lo:g}-{hi:g} km/h")
+        raise UsageError(f"--speed: {speed:g} km/h is outside the vehicle's range {lo:g}-{hi:g} km/h")
     found = case_modes(case, speed)
     if args.json:
         print(json.dumps({"speed_kmh": float(speed), "modes": [m.as_dict() for m in found]}))
@@ -102,7 +130,7 @@ def build_parser() -> argparse.ArgumentParser:
     sc.set_defaults(func=cmd_schema)
 
     from monorail_exu.cli.diagnose import add_diagnose_parser
-    from monorail_exu.diagnosis.synth import add_synth_parser
+    from monorail_exu.cli.synth import add_synth_parser
     from monorail_exu.paper.reproduce import add_reproduce_parser
     from monorail_exu.studies.study import add_study_parser
 
@@ -116,21 +144,20 @@ def build_parser() -> argparse.ArgumentParser:
 def main(argv: list[str] | None = None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
-    logging.basicConfig(level=logging.DEBUG if args.debug else logging.WARNING,
-                        format="%(levelname)s %(name)s: %(message)s")
+    show_toolkit_log(args.debug)
     try:
         return args.func(args)
-    except (CaseError, MeasurementError) as exc:
-        if args.debug:
-            raise
-        for line in str(exc).splitlines():
-            print(f"error: {line}", file=sys.stderr)
-        return 2
     except SolverError as exc:
         if args.debug:
             raise
         print(f"error: {exc}", file=sys.stderr)
         return 1
+    except MonorailError as exc:
+        if args.debug:
+            raise
+        for line in str(exc).splitlines():
+            print(f"error: {line}", file=sys.stderr)
+        return 2
     except KeyboardInterrupt:
         print("interrupted; no results were written", file=sys.stderr)
         return 130

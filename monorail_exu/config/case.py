@@ -16,7 +16,7 @@ from pydantic import Field, field_validator
 
 from monorail_exu.config.schema import Strict, read_yaml, set_dotted, validate_model
 from monorail_exu.config.vehicle import Vehicle, load_vehicle
-from monorail_exu.errors import CaseError
+from monorail_exu.errors import CaseError, UsageError
 
 CASE_FORMAT = "monorail-case/1"
 Positive = Annotated[float, Field(gt=0)]
@@ -247,11 +247,11 @@ def parse_set(items: list[str]) -> dict[str, Any]:
     for item in items or []:
         key, sep, value = item.partition("=")
         if not sep or not key:
-            raise CaseError(f"--set {item}: expected KEY=VALUE, e.g. run.speeds_kmh=[60]")
+            raise UsageError(f"--set {item}: expected KEY=VALUE, e.g. run.speeds_kmh=[60]")
         try:
             out[key.strip()] = yaml.safe_load(value)
         except yaml.YAMLError:
-            raise CaseError(f"--set {item}: value is not valid YAML") from None
+            raise UsageError(f"--set {item}: value is not valid YAML") from None
     return out
 
 

@@ -86,6 +86,15 @@ class CaseResult:
         return [r.response for r in self.runs]
 
 
+def progress_bar(total_s: float, desc: str, enabled: bool):
+    """A progress bar of simulated seconds on stderr (tqdm).
+
+    It stays silent unless ``enabled`` and stderr is a terminal (a log file or a
+    pipe gets no progress lines).
+    """
+    return tqdm(total=round(total_s), unit="s sim", desc=desc, leave=False, disable=None if enabled else True)
+
+
 def run_file_name(speed_kmh: float) -> str:
     """CSV file name of the run at one speed: ``run_60kmh.csv``."""
     return f"run_{speed_kmh:g}kmh.csv"
@@ -246,7 +255,7 @@ def run_case(case: Case, out: str | Path | None = None, force: bool = False, pro
         Results folder (default ``results/<case name>/``). It is created if missing; an
         existing empty folder is fine, a non-empty one is refused unless ``force``.
     progress : bool
-        Show a progress bar (simulated seconds) on stderr.
+        Show a progress bar (simulated seconds) on stderr, if stderr is a terminal.
     write : bool
         False: return the results without writing anything.
 
@@ -259,8 +268,7 @@ def run_case(case: Case, out: str | Path | None = None, force: bool = False, pro
         check_target(out, force)
     total = len(case.run.speeds_kmh) * (case.run.run_in_s + case.run.duration_s + TAIL_S)
     runs = []
-    with tqdm(total=round(total), unit="s sim", disable=not progress, leave=False,
-              desc=case.name) as bar:
+    with progress_bar(total, case.name, progress) as bar:
         for speed in case.run.speeds_kmh:
             bar.set_postfix_str(f"{speed:g} km/h")
             done_before = bar.n

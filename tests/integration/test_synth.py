@@ -10,15 +10,15 @@ import pytest
 import yaml
 from scipy.signal import welch
 
+from monorail_exu.cli.synth import add_synth_parser
 from monorail_exu.diagnosis.synth import (
     DESCRIPTION,
     SCATTER_KEYS,
     _wheel_layout,
-    add_synth_parser,
     base_case_dict,
     synthesize,
 )
-from monorail_exu.errors import CaseError
+from monorail_exu.errors import CaseError, UsageError
 from monorail_exu.files.measurement import read_measurement
 from monorail_exu.inputs.wheels import in_phase_equivalent, resolve_harmonics
 
@@ -235,7 +235,7 @@ def test_cli_truth_outside_the_data_set_same_seed_same_files_other_seed_other_tr
     common = ["--effect", "wheel_oor", "--eccentricity-mm", "1.5", "--speeds", "45,60", "--single-run",
               "--duration-s", "10", "--base-case", str(base), "--quiet"]
     out = tmp_path / "a"
-    with pytest.raises(CaseError, match="must not be inside the data set"):
+    with pytest.raises(UsageError, match="must not be inside the data set"):
         run_cli(common + ["--out", str(out), "--truth", str(out / "truth.yaml")])
     assert not out.exists()
     assert run_cli(common + ["--out", str(out), "--truth", str(tmp_path / "truth_a.yaml")]) == 0

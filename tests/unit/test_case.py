@@ -6,7 +6,7 @@ import yaml
 
 from monorail_exu.config.case import load_case, parse_set
 from monorail_exu.config.vehicle import known_vehicles, load_vehicle
-from monorail_exu.errors import CaseError
+from monorail_exu.errors import CaseError, UsageError
 from tests.conftest import CASES, ROOT
 
 REFERENCE = {
@@ -134,7 +134,7 @@ def test_missing_profile_csv(tmp_path):
 def test_set_values_are_yaml():
     assert parse_set(["run.speeds_kmh=[60, 70]", "scale.car_body.mass=1.5"]) == {
         "run.speeds_kmh": [60, 70], "scale.car_body.mass": 1.5}
-    with pytest.raises(CaseError, match="expected KEY=VALUE"):
+    with pytest.raises(UsageError, match="expected KEY=VALUE"):
         parse_set(["run.speeds_kmh"])
 
 

@@ -1,0 +1,145 @@
+"""The ``synth`` command: ``monorail-exu synth --effect EFFECT [parameters] --speeds 40,50,60 --out DATASET``.
+
+Hook it into :func:`monorail_exu.cli.main.build_parser` with :func:`add_synth_parser`;
+:func:`synth_command` parses the flags, calls
+:func:`~monorail_exu.diagnosis.synth.synthesize`, writes the truth (only with
+``--truth``, outside the data set) and returns the exit status. A bad flag raises
+:class:`~monorail_exu.errors.UsageError` before anything is written.
+"""
+from __future__ import annotations
+
+import argparse
+import math
+from pathlib import Path
+from typing import Any
+
+from monorail_exu.diagnosis.synth import EFFECTS, flag_name, synthesize, write_truth
+from monorail_exu.errors import UsageError
+
+_PARAMETER_FLAGS = {
+    "eccentricity_mm": "wheel_oor: in-phase equivalent eccentricity, mm (default 3)",
+    "amplitude_mm": "wheel_polygon: in-phase equivalent amplitude, mm (default 0.5); "
+                    "beam_span: mid-span sag, mm (default 2)",
+    "order": "wheel_polygon: harmonic order n >= 2 (required)",
+    "bogie": "wheel effects: front, rear or both (default)",
+    "axle": "wheel effects: all (default), 1 (leading) or 2",
+    "span_m": "beam_span: distance between piers, m (default 22)",
+    "frequency_hz": "carbody_flexible_mode: natural frequency, Hz (default 9)",
+    "damping_ratio": "carbody_flexible_mode: damping ratio (default 0.02)",
+    "modal_mass_kg": "carbody_flexible_mode: modal mass, kg (default: a quarter of the car-body mass)",
+    "parameter": "parameter_mismatch: dotted vehicle key, e.g. air_spring.vertical_stiffness (required)",
+    "factor": "parameter_mismatch: true value over baseline value (required)",
+    "position_m": "local_defect: track position of its centre, m (required)",
+    "depth_mm": "local_defect: depth, mm (default 3; negative: a bump)",
+    "length_m": "local_defect: length, m (default 1)",
+}
+_TEXT_FLAGS = ("bogie", "axle", "parameter")
+
+
+def add_synth_parser(subparsers) -> argparse.ArgumentParser:
+    """Add the ``synth`` sub-command to the ``monorail-exu`` parser's subparsers."""
+    s = subparsers.add_parser(
+        "synth", help="make a synthetic field test (measured data set) with one known effect",
+        description="Simulate the baseline car with one known effect plus realistic nuisances (own track "
+                    "seed and scale, parameter scatter, sensor noise) and write a monorail-measurement/1 "
+                    "data set. The truth is written only with --truth, outside the data set.")
+    s.add_argument("--effect", required=True, help=f"one of: {', '.join(EFFECTS)}")
+    g = s.add_argument_group("effect parameters")
+    for key, text in _PARAMETER_FLAGS.items():
+        g.add_argument(flag_name(key), dest=key, metavar="TEXT" if key in _TEXT_FLAGS else "X", help=text)
+    g.add_argument("--in-phase", dest="in_phase", action="store_true", default=None,
+                   help="wheel effects: all tyres in phase (default: a random phase per tyre)")
+    s.add_argument("--speeds", default="40,50,60", help="comma-separated speeds, km/h (default 40,50,60)")
+    s.add_argument("--single-run", action="store_true", help="one run only, at the first of --speeds")
+    s.add_argument("--duration-s", default="30", help="recorded length per run, s (default 30, at least 10)")
+    s.add_argument("--sample-rate-hz", default="200", help="sampling rate, Hz (default 200)")
+    s.add_argument("--channels", help="comma-separated channel names, or 'carbody' (default: all)")
+    s.add_argument("--seed", default="0", help="seed of everything random (default 0)")
+    s.add_argument("--noise-density", metavar="X|KEY=X,...",
+                   help="sensor-noise density, (m/s^2)^2/Hz: one number, or e.g. carbody=2e-5,bogie=2e-4")
+    s.add_argument("--scatter", default="0.03", help="random parameter scatter, +- fraction (default 0.03)")
+    s.add_argument("--track-scale", help="track amplitude factor (default: random in 0.7-1.4)")
+    s.add_argument("--worn-mm", default="0", help="radius reduction of the worn tyres, mm (default 0)")
+    s.add_argument("--base-case", metavar="CASE", help="base case file (default: the built-in Chongqing baseline)")
+    s.add_argument("--truth", metavar="FILE", help="write the truth (YAML) here; never inside the data set")
+    s.add_argument("--out", required=True, metavar="DATASET", help="data-set folder to write")
+    s.add_argument("--force", action="store_true", help="replace a non-empty data-set folder (and truth file)")
+    s.add_argument("--quiet", action="store_true", help="no progress bar")
+    s.set_defaults(func=synth_command)
+    return s
+
+
+def _float_arg(flag: str, text: str) -> float:
+    try:
+        value = float(text)
+    except (TypeError, ValueError):
+        raise UsageError(f"{flag}: expected a number (got {text!r})") from None
+    if not math.isfinite(value):
+        raise UsageError(f"{flag}: expected a finite number (got {text!r})")
+    return value
+
+
+def _parse_noise(text: str | None):
+    if text is None:
+        return None
+    if "=" not in text:
+        return _float_arg("--noise-density", text)
+    out = {}
+    for item in text.split(","):
+        key, sep, value = item.partition("=")
+        if not sep or not key.strip():
+            raise UsageError(f"--noise-density: expected a number or KEY=X,... (got {text!r})")
+        out[key.strip()] = _float_arg("--noise-density", value)
+    return out
+
+
+def _inside(path: Path, folder: Path) -> bool:
+    path, folder = path.resolve(), folder.resolve()
+    return path == folder or folder in path.parents
+
+
+def synth_command(args) -> int:
+    """``monorail-exu synth``: parse the flags, call :func:`synthesize`, write the truth."""
+    parameters: dict[str, Any] = {}
+    for key in _PARAMETER_FLAGS:
+        value = getattr(args, key, None)
+        if value is not None:
+            parameters[key] = value if key in _TEXT_FLAGS else _float_arg(flag_name(key), value)
+    if args.in_phase:
+        parameters["in_phase"] = True
+    try:
+        speeds = [float(v) for v in args.speeds.split(",") if v.strip()]
+    except ValueError:
+        raise UsageError(f"--speeds: expected comma-separated km/h, e.g. 40,50,60 (got {args.speeds!r})") from None
+    if args.single_run:
+        speeds = speeds[:1]
+    seed_text = str(args.seed).strip()
+    if not seed_text.isdigit():
+        raise UsageError(f"--seed: expected a non-negative integer (got {args.seed!r})")
+    out = Path(args.out)
+    truth_path = Path(args.truth) if args.truth else None
+    if truth_path is not None:
+        if _inside(truth_path, out):
+            raise UsageError(f"--truth {truth_path}: must not be inside the data set {out} "
+                            "(the diagnosis must not see it)")
+        if truth_path.is_dir():
+            raise UsageError(f"--truth {truth_path}: is a folder")
+        if truth_path.exists() and not args.force:
+            raise UsageError(f"--truth {truth_path}: exists (use --force to replace it)")
+    result = synthesize(
+        args.effect, parameters, speeds_kmh=speeds, out=out,
+        duration_s=_float_arg("--duration-s", args.duration_s),
+        sample_rate_hz=_float_arg("--sample-rate-hz", args.sample_rate_hz),
+        channels=args.channels, seed=int(seed_text), noise_density=_parse_noise(args.noise_density),
+        scatter=_float_arg("--scatter", args.scatter),
+        track_scale=None if args.track_scale is None else _float_arg("--track-scale", args.track_scale),
+        worn_mm=_float_arg("--worn-mm", args.worn_mm), base_case=args.base_case,
+        force=args.force, progress=not args.quiet)
+    for r in result.responses:
+        print(f"{r.speed_kmh:g} km/h: {r.duration_s:g} s at {r.sample_rate_hz:g} Hz, "
+              f"{len(r.channels)} channels, from track position {r.metadata['start_position_m']:.1f} m")
+    print(f"data set written to {result.measurement_folder}")
+    if truth_path is not None:
+        write_truth(truth_path, result.truth)
+        print(f"truth written to {truth_path}")
+    return 0
