@@ -12,7 +12,7 @@ from monorail_exu.errors import CaseError
 def validate_file(path: str | Path) -> str:
     """Validate a file by its ``format:`` key; return the kind found.
 
-    Case files (``monorail-case/1``), study files (``monorail-study/1``), measured
+    Case files (``monorail-case/1``; everything ``run`` would refuse), study files (``monorail-study/1``), measured
     data sets (``monorail-measurement/1``: the folder or its manifest), vehicle
     files (no ``format`` key; recognised by ``car_body``) and measured track
     profiles (``.csv``).
@@ -36,7 +36,9 @@ def validate_file(path: str | Path) -> str:
     data = read_yaml(path)
     fmt = data.get("format")
     if fmt == CASE_FORMAT:
-        load_case(path)
+        from monorail_exu.simulation.run import check_case
+
+        check_case(load_case(path))
         return f"case ({CASE_FORMAT})"
     if fmt == "monorail-measurement/1":
         from monorail_exu.files.measurement import read_measurement

@@ -19,6 +19,13 @@ from monorail_exu.config.vehicle import Vehicle, load_vehicle
 from monorail_exu.errors import CaseError, UsageError
 
 CASE_FORMAT = "monorail-case/1"
+#: Memory one speed of a run may take, bytes.
+MEMORY_BUDGET_BYTES = 4 * 2**30
+#: Peak memory per solver step of one speed, bytes: sensor histories, tabulated inputs
+#: and the resampled record (measured: about 1.4 kB a step with the 15 sensor channels).
+BYTES_PER_STEP = 1500
+#: Most solver steps (run-in plus record) of one speed: 2.86 million, 95 min at 0.002 s.
+MAX_SOLVER_STEPS = MEMORY_BUDGET_BYTES // BYTES_PER_STEP
 Positive = Annotated[float, Field(gt=0)]
 NonNegative = Annotated[float, Field(ge=0)]
 
@@ -178,6 +185,12 @@ class Case:
                             f"{1.0 / self.run.sample_rate_hz:g} s of run.sample_rate_hz")
         if self.solver.step_s > 0.01:
             problems.append(f"{src}: solver.step_s: {self.solver.step_s:g} s is too long (at most 0.01 s)")
+        steps = (self.run.run_in_s + self.run.duration_s) / self.solver.step_s
+        if steps > MAX_SOLVER_STEPS:
+            problems.append(
+                f"{src}: run.duration_s: {self.run.duration_s:g} s after a run-in of {self.run.run_in_s:g} s needs "
+                f"{steps:.3g} solver steps of {self.solver.step_s:g} s per speed, more than the {MAX_SOLVER_STEPS:.3g} "
+                f"that fit the memory budget of {MEMORY_BUDGET_BYTES / 2**30:g} GiB; record several shorter runs")
         if self.track.profile_csv is not None and not self.profile_path.exists():
             problems.append(f"{src}: track.profile_csv: file '{self.track.profile_csv}' not found")
         tyre_names = {"all", "bogie_front", "bogie_rear", "axle_front_1", "axle_front_2", "axle_rear_1", "axle_rear_2"}

@@ -14,12 +14,14 @@ import yaml
 from pydantic import BaseModel, ConfigDict, ValidationError
 
 from monorail_exu.errors import CaseError
+from monorail_exu.files.text import decode_utf8
 
 
 class Strict(BaseModel):
-    """Base model: unknown keys are errors, values are validated on assignment."""
+    """Base model: unknown keys and non-finite numbers (``.inf``, ``.nan``) are errors,
+    values are validated on assignment."""
 
-    model_config = ConfigDict(extra="forbid", validate_assignment=True, populate_by_name=True)
+    model_config = ConfigDict(extra="forbid", validate_assignment=True, populate_by_name=True, allow_inf_nan=False)
 
 
 def _allowed_keys(model: type[BaseModel], loc: tuple) -> list[str]:
@@ -100,17 +102,47 @@ def validate_model(model: type[BaseModel], data: Any, source: str):
         raise CaseError("\n".join(error_lines(exc, model, source))) from None
 
 
+class DuplicateKeyError(yaml.MarkedYAMLError):
+    """A mapping gives the same key twice."""
+
+
+class UniqueKeyLoader(yaml.SafeLoader):
+    """``yaml.SafeLoader`` that refuses a key given twice in one mapping (no last-one-wins)."""
+
+    def construct_mapping(self, node, deep=False):
+        if isinstance(node, yaml.MappingNode):
+            first_line = {}
+            for key_node, _ in node.value:
+                if key_node.tag == "tag:yaml.org,2002:merge":
+                    continue
+                key = self.construct_object(key_node, deep=True)
+                try:
+                    hash(key)
+                except TypeError:
+                    continue
+                if key in first_line:
+                    raise DuplicateKeyError(
+                        problem=f"duplicate key '{key}' (first given on line {first_line[key] + 1})",
+                        problem_mark=key_node.start_mark)
+                first_line[key] = key_node.start_mark.line
+        return super().construct_mapping(node, deep=deep)
+
+
 def read_yaml(path: str | Path) -> dict:
-    """Read a YAML mapping; a missing file or a syntax error is a CaseError."""
+    """Read a YAML mapping (UTF-8, no duplicate keys); any problem is a one-line CaseError."""
     path = Path(path)
     try:
-        text = path.read_text(encoding="utf-8")
+        data = path.read_bytes()
     except FileNotFoundError:
         raise CaseError(f"{path}: file not found") from None
     except OSError as exc:
         raise CaseError(f"{path}: cannot read ({exc.strerror})") from None
+    text = decode_utf8(data, str(path), CaseError)
     try:
-        data = yaml.safe_load(text)
+        data = yaml.load(text, Loader=UniqueKeyLoader)
+    except DuplicateKeyError as exc:
+        mark = exc.problem_mark
+        raise CaseError(f"{path}: line {mark.line + 1}, column {mark.column + 1}: {exc.problem}") from None
     except yaml.YAMLError as exc:
         mark = getattr(exc, "problem_mark", None)
         where = f"line {mark.line + 1}, column {mark.column + 1}: " if mark else ""

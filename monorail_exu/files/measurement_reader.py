@@ -28,6 +28,7 @@ from monorail_exu.files.measurement_format import (
     has_carbody_z,
     is_number,
 )
+from monorail_exu.files.text import decode_utf8
 from monorail_exu.response import Response, is_channel_name
 
 __all__ = ["read_measurement"]
@@ -44,12 +45,7 @@ _NAN_TEXT = {"nan", "+nan", "-nan"}
 
 def _decode(path: Path, label: str) -> str:
     """Read a text file as UTF-8 (an optional BOM is dropped), newlines normalised."""
-    data = path.read_bytes()
-    try:
-        text = data.decode("utf-8-sig")
-    except UnicodeDecodeError as exc:
-        line = data[: exc.start].count(b"\n") + 1
-        raise MeasurementError(f"{label}: line {line}: not UTF-8 text ({exc.reason})") from None
+    text = decode_utf8(path.read_bytes(), label, MeasurementError)
     if "\r" in text:
         text = text.replace("\r\n", "\n").replace("\r", "\n")
     return text

@@ -3,6 +3,7 @@ from __future__ import annotations
 
 import logging
 import time as _time
+from contextlib import contextmanager
 from dataclasses import dataclass
 from fractions import Fraction
 
@@ -67,20 +68,57 @@ def simulation_settings(settings: SolverSettings, end_time: float) -> exu.Simula
     return ss
 
 
-def solve(model: Model, settings: SolverSettings, end_time: float) -> Solution:
+@contextmanager
+def exudyn_silenced():
+    """Keep Exudyn from printing to the console (its failure banner included) inside the block."""
+    before = exu.config.printToConsole
+    exu.config.printToConsole = False
+    try:
+        yield
+    finally:
+        exu.config.printToConsole = before
+
+
+def where_in_run(t: float, record_start_s: float | None, record_s: float | None) -> str:
+    """Where a simulated time lies: ``in the run-in``, ``4.2 s into the record`` or after it."""
+    if record_start_s is None:
+        return ""
+    if t < record_start_s:
+        return f", in the run-in (run.run_in_s = {record_start_s:g} s)"
+    into = t - record_start_s
+    if record_s is not None and into >= record_s:
+        return f", after the record (in the {into - record_s:.3f} s simulated past its end)"
+    return f", {into:.3f} s into the record (after run.run_in_s = {record_start_s:g} s)"
+
+
+def solve(model: Model, settings: SolverSettings, end_time: float, record_start_s: float | None = None,
+          record_s: float | None = None) -> Solution:
     """Integrate ``model`` from t = 0 to ``end_time``.
+
+    Exudyn prints nothing during the integration; a failure is reported by the
+    :class:`SolverError` alone.
+
+    Parameters
+    ----------
+    end_time : float
+        Simulated time, s.
+    record_start_s, record_s : float, optional
+        Start (the run-in) and length of the record, s: a failure then says whether
+        it happened in the run-in or in the record.
 
     Raises
     ------
     SolverError
-        If Newton does not converge; the message gives the time reached and what to try.
+        If Newton does not converge; the message gives the time reached, where it
+        lies in the run, and what to try.
     """
     ss = simulation_settings(settings, end_time)
     mbs = model.mbs
     start = _time.perf_counter()
     try:
-        ok = exu.SolveDynamic(mbs, ss, solverType=exu.DynamicSolverType.GeneralizedAlpha,
-                              showHints=False, showCausingItems=False)
+        with exudyn_silenced():
+            ok = exu.SolveDynamic(mbs, ss, solverType=exu.DynamicSolverType.GeneralizedAlpha,
+                                  showHints=False, showCausingItems=False)
     except Exception as exc:  # Exudyn raises its own error types on divergence
         ok = False
         log.debug("SolveDynamic raised %r", exc)
@@ -89,7 +127,8 @@ def solve(model: Model, settings: SolverSettings, end_time: float) -> Solution:
     if not ok or reached < ss.timeIntegration.endTime - 1.5 * settings.step_s:
         raise SolverError(
             f"time integration did not converge at t = {reached:.3f} s of {end_time:.3f} s "
-            f"(speed {model.speed * 3.6:g} km/h); try a smaller solver.step_s, newton: full, "
+            f"(speed {model.speed * 3.6:g} km/h){where_in_run(reached, record_start_s, record_s)}; "
+            f"try a smaller solver.step_s, newton: full, "
             f"or a smaller excitation (a tyre may be bouncing off the beam)")
     acc = {}
     time = None

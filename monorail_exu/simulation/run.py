@@ -116,6 +116,25 @@ def track_surfaces_for(case: Case, speed: float, total_s: float):
                                 start_m=start, profile=profile)
 
 
+def check_case(case: Case) -> None:
+    """Refuse, before any work, what a run of ``case`` would refuse once under way.
+
+    On top of the checks of :class:`~monorail_exu.config.case.Case` (ranges, the
+    memory budget): a measured track profile must read cleanly and cover the beam
+    every tyre runs over at every speed.
+
+    Raises
+    ------
+    CaseError
+        One line naming the file and the problem.
+    """
+    if case.track.profile_csv is None:
+        return
+    total = case.run.run_in_s + case.run.duration_s + TAIL_S
+    for speed in case.run.speeds_kmh:
+        track_surfaces_for(case, speed / 3.6, total)
+
+
 def case_tyres(case: Case):
     """The vehicle's tyres with the case's per-tyre radius offsets (worn tyres).
 
@@ -170,7 +189,8 @@ def simulate_run(case: Case, speed_kmh: float, progress=None) -> RunResult:
                         ramp_s=ramp_s, tyre_specs=tyres)
     model.progress = progress
     log.info("%s: %g km/h, %d steps of %g s", case.name, speed_kmh, n_steps, settings.step_s)
-    solution = solve(model, settings, n_steps * settings.step_s)
+    solution = solve(model, settings, n_steps * settings.step_s, record_start_s=run.run_in_s,
+                     record_s=run.duration_s)
     circumference = float(np.mean(model.rolling_circumference))
     name = run_file_name(speed_kmh)
     metadata = {"rolling_circumference_m": circumference,
@@ -264,6 +284,7 @@ def run_case(case: Case, out: str | Path | None = None, force: bool = False, pro
     CaseResult
     """
     out = Path(out) if out is not None else default_out(case)
+    check_case(case)
     if write:
         check_target(out, force)
     total = len(case.run.speeds_kmh) * (case.run.run_in_s + case.run.duration_s + TAIL_S)

@@ -59,15 +59,42 @@ def test_empty_results_folder_is_fine(tmp_path):
     assert main(args) == 0
 
 
-def test_solver_failure_leaves_nothing(tmp_path, capsys, monkeypatch):
+def _failing_solve(fail_at_s: float):
+    """A SolveDynamic that integrates up to ``fail_at_s`` and then fails the way Exudyn does:
+    its banner printed through Exudyn's console, then False."""
     import exudyn
 
-    monkeypatch.setattr(exudyn, "SolveDynamic", lambda *a, **k: False)
+    real = exudyn.SolveDynamic
+
+    def solve(mbs, ss, **kwargs):
+        if fail_at_s > 0:
+            h = ss.timeIntegration.endTime / ss.timeIntegration.numberOfSteps
+            ss.timeIntegration.numberOfSteps = int(round(fail_at_s / h))
+            ss.timeIntegration.endTime = ss.timeIntegration.numberOfSteps * h
+            real(mbs, ss, **kwargs)
+        exudyn.Print("\n******************************\nDYNAMIC SOLVER FAILED:\n"
+                     "  use showHints=True to show helpful information\n******************************\n")
+        return False
+
+    return solve
+
+
+@pytest.mark.parametrize("fail_at_s, where", [
+    (0.0, ", in the run-in (run.run_in_s = 1 s);"),
+    (3.0, ", 2.000 s into the record (after run.run_in_s = 1 s);"),
+])
+def test_solver_failure_leaves_nothing(tmp_path, capfd, monkeypatch, fail_at_s, where):
+    import exudyn
+
+    monkeypatch.setattr(exudyn, "SolveDynamic", _failing_solve(fail_at_s))
     out = tmp_path / "out"
     code = main(["run", str(CASES / "chongqing_baseline.yaml"), "--out", str(out)] + SMOKE)
-    err = capsys.readouterr().err
+    captured = capfd.readouterr()
+    err = captured.err.strip().splitlines()
     assert code == 1
-    assert "time integration did not converge at t =" in err and "try a smaller solver.step_s" in err
+    assert len(err) == 1 and err[0].startswith("error: time integration did not converge at t = ")
+    assert "try a smaller solver.step_s" in err[0] and where in err[0]
+    assert "SOLVER FAILED" not in captured.out + captured.err and captured.out == ""   # no Exudyn banner
     assert not out.exists() and not list(tmp_path.iterdir())
 
 
@@ -84,3 +111,120 @@ def test_validate_dispatches_on_format(tmp_path, capsys):
     bad.write_text("format: monorail-nothing/1\n")
     assert main(["validate", str(bad)]) == 2
     assert "unknown file kind" in capsys.readouterr().err
+
+
+def _refused(argv, capsys, *, must_contain) -> str:
+    """Run the command line; it must exit 2 with one line on stderr containing ``must_contain``."""
+    code = main(argv)
+    err = capsys.readouterr().err.strip().splitlines()
+    assert code == 2 and len(err) == 1, err
+    assert err[0].startswith("error: ") and must_contain in err[0], err
+    return err[0]
+
+
+def _case_file(tmp_path, text: str | bytes):
+    path = tmp_path / "case.yaml"
+    path.write_bytes(text if isinstance(text, bytes) else text.encode())
+    return path
+
+
+BASE = "format: monorail-case/1\nrun:\n  speeds_kmh: [60]\n"
+
+
+@pytest.mark.parametrize("value, message", [
+    ("1e9", "run.duration_s: 1e+09 s after a run-in of 6 s needs 5e+11 solver steps of 0.002 s per speed, "
+            "more than the 2.86e+06 that fit the memory budget of 4 GiB"),
+    (".inf", "run.duration_s: Input should be a finite number (got inf)"),
+    (".nan", "run.duration_s: Input should be a finite number (got nan)"),
+])
+def test_endless_or_non_finite_record_refused_by_run_and_validate(tmp_path, capsys, value, message):
+    case = _case_file(tmp_path, BASE + f"  duration_s: {value}\n")
+    out = tmp_path / "out"
+    line = _refused(["run", str(case), "--out", str(out), "--quiet"], capsys, must_contain=message)
+    assert line.startswith(f"error: {case}: ")
+    assert _refused(["validate", str(case)], capsys, must_contain=message) == line
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["case.yaml"]
+
+
+def test_non_finite_numbers_refused_everywhere_in_a_case(tmp_path, capsys):
+    case = _case_file(tmp_path, BASE + "track:\n  start_position_m: -.inf\nscale:\n  car_body.mass: .nan\n")
+    code = main(["validate", str(case)])
+    err = capsys.readouterr().err.strip().splitlines()
+    assert code == 2
+    assert sorted(err) == [f"error: {case}: scale.car_body.mass: Input should be a finite number (got nan)",
+                           f"error: {case}: track.start_position_m: Input should be a finite number (got -inf)"]
+
+
+def test_non_utf8_case_file_refused(tmp_path, capsys):
+    case = _case_file(tmp_path, BASE.encode() + b"description: caf\xe9\n")
+    for argv in (["run", str(case), "--out", str(tmp_path / "out")], ["validate", str(case)]):
+        line = _refused(argv, capsys, must_contain=f"{case}: line 4: not UTF-8 text")
+        assert line == f"error: {case}: line 4: not UTF-8 text (invalid continuation byte)"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["case.yaml"]
+
+
+@pytest.mark.parametrize("text, line", [
+    (BASE + "  speeds_kmh: [70]\n", "line 4, column 3: duplicate key 'speeds_kmh' (first given on line 3)"),
+    (BASE + "run:\n  duration_s: 20\n", "line 4, column 1: duplicate key 'run' (first given on line 2)"),
+])
+def test_duplicate_yaml_keys_refused(tmp_path, capsys, text, line):
+    case = _case_file(tmp_path, text)
+    for argv in (["run", str(case), "--out", str(tmp_path / "out")], ["validate", str(case)]):
+        assert _refused(argv, capsys, must_contain=line) == f"error: {case}: {line}"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["case.yaml"]
+
+
+def test_output_folder_under_a_file_refused_before_the_run(tmp_path, capsys, monkeypatch):
+    import monorail_exu.simulation.run as run_module
+
+    def never(*a, **k):
+        raise AssertionError("simulated although the output cannot be written")
+
+    monkeypatch.setattr(run_module, "simulate_run", never)
+    blocker = tmp_path / "a_file"
+    blocker.write_text("x")
+    out = blocker / "results"
+    line = _refused(["run", str(CASES / "chongqing_baseline.yaml"), "--out", str(out)] + SMOKE, capsys,
+                    must_contain="cannot create the folder")
+    assert line == f"error: {out}: cannot create the folder: {blocker} is a file, not a folder"
+    assert _refused(["run", str(CASES / "chongqing_baseline.yaml"), "--out", str(blocker)] + SMOKE, capsys,
+                    must_contain="exists and is not a folder")
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["a_file"] and blocker.read_text() == "x"
+
+
+def test_validate_reads_the_measured_profile_as_run_does(tmp_path, capsys):
+    profile = tmp_path / "profile.csv"
+    profile.write_text("position_m,elevation_m\n0,0\n10,0.001\n20,0.0\n")    # 20 m: too short for a run
+    case = _case_file(tmp_path, BASE + "  duration_s: 10\n  run_in_s: 1\ntrack:\n  profile_csv: profile.csv\n")
+    line = _refused(["validate", str(case)], capsys, must_contain="covers 0..20 m")
+    assert _refused(["run", str(case), "--out", str(tmp_path / "out"), "--quiet"], capsys,
+                    must_contain="covers 0..20 m") == line
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["case.yaml", "profile.csv"]
+
+
+def test_manifest_pointing_outside_the_data_set_refused(tmp_path, capsys):
+    from monorail_exu.diagnosis.synth import base_case_dict, synthesize
+
+    data = tmp_path / "set"
+    base = base_case_dict()
+    base["run"]["run_in_s"] = 1.0
+    synthesize("none", speeds_kmh=(60,), duration_s=10.0, out=data, base_case=base)
+    (data / "run_60kmh.csv").rename(tmp_path / "run_60kmh.csv")
+    manifest = data / "manifest.yaml"
+    manifest.write_text(manifest.read_text().replace("file: run_60kmh.csv", "file: ../run_60kmh.csv"))
+    message = "manifest.yaml: runs[0].file: '../run_60kmh.csv' is not a path inside the data-set folder"
+    assert _refused(["validate", str(data)], capsys, must_contain=message)
+    out = tmp_path / "diagnosis"
+    assert _refused(["diagnose", str(data), "--out", str(out)], capsys, must_contain=message)
+    assert not out.exists()
+
+
+def test_toolkit_warnings_reach_stderr_as_one_line(capsys):
+    import logging
+
+    from monorail_exu.cli.main import show_toolkit_log
+
+    show_toolkit_log()
+    logging.getLogger("monorail_exu.files.measurement_reader").warning("run.csv: column 'x' ignored\nsecond line")
+    logging.getLogger("monorail_exu.simulation.run").info("not shown")
+    assert capsys.readouterr().err == "warning: run.csv: column 'x' ignored; second line\n"
