@@ -19,11 +19,22 @@ log = logging.getLogger("monorail_exu")
 
 
 class _StderrLines(logging.Handler):
-    """Log records as ``level: message``, one line each, on the current ``sys.stderr``."""
+    """Log records as ``level: message``, one line each, on the current ``sys.stderr``.
+
+    Shown: WARNING and above; everything with ``debug``; and the records of a logger
+    a command has given a level of its own (``reproduce`` sets its logger to INFO to
+    report its stages).
+    """
 
     def __init__(self, debug: bool):
-        super().__init__(logging.DEBUG if debug else logging.WARNING)
+        super().__init__()
         self.debug = debug
+
+    def filter(self, record: logging.LogRecord) -> bool:
+        if self.debug or record.levelno >= logging.WARNING:
+            return True
+        own = logging.getLogger(record.name).level
+        return own != logging.NOTSET and record.levelno >= own
 
     def emit(self, record: logging.LogRecord) -> None:
         try:

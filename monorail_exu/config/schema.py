@@ -14,7 +14,7 @@ import yaml
 from pydantic import BaseModel, ConfigDict, ValidationError
 
 from monorail_exu.errors import CaseError
-from monorail_exu.files.text import decode_utf8
+from monorail_exu.files.text import DuplicateKeyError, UniqueKeyLoader, decode_utf8
 
 
 class Strict(BaseModel):
@@ -100,32 +100,6 @@ def validate_model(model: type[BaseModel], data: Any, source: str):
         return model.model_validate(data)
     except ValidationError as exc:
         raise CaseError("\n".join(error_lines(exc, model, source))) from None
-
-
-class DuplicateKeyError(yaml.MarkedYAMLError):
-    """A mapping gives the same key twice."""
-
-
-class UniqueKeyLoader(yaml.SafeLoader):
-    """``yaml.SafeLoader`` that refuses a key given twice in one mapping (no last-one-wins)."""
-
-    def construct_mapping(self, node, deep=False):
-        if isinstance(node, yaml.MappingNode):
-            first_line = {}
-            for key_node, _ in node.value:
-                if key_node.tag == "tag:yaml.org,2002:merge":
-                    continue
-                key = self.construct_object(key_node, deep=True)
-                try:
-                    hash(key)
-                except TypeError:
-                    continue
-                if key in first_line:
-                    raise DuplicateKeyError(
-                        problem=f"duplicate key '{key}' (first given on line {first_line[key] + 1})",
-                        problem_mark=key_node.start_mark)
-                first_line[key] = key_node.start_mark.line
-        return super().construct_mapping(node, deep=deep)
 
 
 def read_yaml(path: str | Path) -> dict:

@@ -28,12 +28,12 @@ from monorail_exu.files.measurement_format import (
     has_carbody_z,
     is_number,
 )
-from monorail_exu.files.text import decode_utf8
+from monorail_exu.files.text import DuplicateKeyError, UniqueKeyLoader, decode_utf8
 from monorail_exu.response import Response, is_channel_name
 
 __all__ = ["read_measurement"]
 
-log = logging.getLogger(__name__)
+log = logging.getLogger("monorail_exu.files.measurement")   # one logger for the format
 
 # Strict decimal number (what the fall-back parser accepts): no '_', no hex.
 _NUMBER = re.compile(
@@ -59,7 +59,10 @@ def _load_manifest(folder: Path) -> dict:
         raise MeasurementError(f"{MANIFEST_NAME}: missing in folder {str(folder)!r}")
     text = _decode(path, MANIFEST_NAME)
     try:
-        raw = yaml.safe_load(text)
+        raw = yaml.load(text, Loader=UniqueKeyLoader)
+    except DuplicateKeyError as exc:
+        mark = exc.problem_mark
+        raise MeasurementError(f"{MANIFEST_NAME}: line {mark.line + 1}: {exc.problem}") from None
     except yaml.YAMLError as exc:
         mark = getattr(exc, "problem_mark", None)
         where = f"line {mark.line + 1}: " if mark is not None else ""

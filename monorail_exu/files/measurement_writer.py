@@ -31,7 +31,7 @@ from monorail_exu.response import Response, is_channel_name
 
 __all__ = ["write_measurement"]
 
-log = logging.getLogger(__name__)
+log = logging.getLogger("monorail_exu.files.measurement")   # one logger for the format
 
 
 # Number formats of written files.  Data: 10 significant digits, i.e. a relative

@@ -1,7 +1,16 @@
-"""Reading text files: UTF-8 only, with the line of the first byte that is not."""
+"""Reading text files: UTF-8 only, and YAML without duplicate keys.
+
+- :func:`decode_utf8`: the text of a file, or one line naming the line of the first
+  byte that is not UTF-8;
+- :class:`UniqueKeyLoader`: ``yaml.SafeLoader`` that refuses a key given twice in one
+  mapping (:class:`DuplicateKeyError`, marked with the line and column of the second
+  one) instead of keeping the last.
+"""
 from __future__ import annotations
 
-__all__ = ["decode_utf8"]
+import yaml
+
+__all__ = ["DuplicateKeyError", "UniqueKeyLoader", "decode_utf8"]
 
 
 def decode_utf8(data: bytes, label: str, error: type[Exception]) -> str:
@@ -22,3 +31,29 @@ def decode_utf8(data: bytes, label: str, error: type[Exception]) -> str:
     except UnicodeDecodeError as exc:
         line = data[: exc.start].count(b"\n") + 1
         raise error(f"{label}: line {line}: not UTF-8 text ({exc.reason})") from None
+
+
+class DuplicateKeyError(yaml.MarkedYAMLError):
+    """A mapping gives the same key twice."""
+
+
+class UniqueKeyLoader(yaml.SafeLoader):
+    """``yaml.SafeLoader`` that refuses a key given twice in one mapping (no last-one-wins)."""
+
+    def construct_mapping(self, node, deep=False):
+        if isinstance(node, yaml.MappingNode):
+            first_line = {}
+            for key_node, _ in node.value:
+                if key_node.tag == "tag:yaml.org,2002:merge":
+                    continue
+                key = self.construct_object(key_node, deep=True)
+                try:
+                    hash(key)
+                except TypeError:
+                    continue
+                if key in first_line:
+                    raise DuplicateKeyError(
+                        problem=f"duplicate key '{key}' (first given on line {first_line[key] + 1})",
+                        problem_mark=key_node.start_mark)
+                first_line[key] = key_node.start_mark.line
+        return super().construct_mapping(node, deep=deep)

@@ -228,3 +228,12 @@ def test_toolkit_warnings_reach_stderr_as_one_line(capsys):
     logging.getLogger("monorail_exu.files.measurement_reader").warning("run.csv: column 'x' ignored\nsecond line")
     logging.getLogger("monorail_exu.simulation.run").info("not shown")
     assert capsys.readouterr().err == "warning: run.csv: column 'x' ignored; second line\n"
+    stages = logging.getLogger("monorail_exu.paper.reproduce")
+    level = stages.level
+    stages.setLevel(logging.INFO)   # a command that reports its stages
+    try:
+        stages.info("synthetic field test")
+        stages.debug("not shown")
+    finally:
+        stages.setLevel(level)
+    assert capsys.readouterr().err == "info: synthetic field test\n"

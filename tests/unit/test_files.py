@@ -83,3 +83,22 @@ def test_check_target_refuses_folders_that_cannot_be_written(tmp_path):
     with pytest.raises(CaseError, match="not empty"):
         check_target(tmp_path / "full", force=False)
     check_target(tmp_path / "new" / "deeper", force=False)   # creatable: fine
+
+
+def test_yaml_keys_given_twice_are_refused_merges_are_not():
+    from monorail_exu.files.text import DuplicateKeyError, UniqueKeyLoader
+
+    with pytest.raises(DuplicateKeyError) as info:
+        yaml.load("a: 1\nb:\n  c: 2\n  c: 3\n", Loader=UniqueKeyLoader)
+    assert info.value.problem == "duplicate key 'c' (first given on line 3)"
+    assert (info.value.problem_mark.line, info.value.problem_mark.column) == (3, 2)
+    merged = yaml.load("base: &b {x: 1, y: 2}\nuse:\n  <<: *b\n  y: 5\n", Loader=UniqueKeyLoader)
+    assert merged["use"] == {"x": 1, "y": 5}
+
+
+def test_decode_utf8_names_the_line():
+    from monorail_exu.files.text import decode_utf8
+
+    assert decode_utf8("\ufeffé\n".encode(), "a.yaml", CaseError) == "é\n"
+    with pytest.raises(CaseError, match=r"^a\.yaml: line 2: not UTF-8 text \(invalid start byte\)$"):
+        decode_utf8(b"ok\n\xff\n", "a.yaml", CaseError)

@@ -307,6 +307,12 @@ def test_file_in_a_subfolder_accepted(tmp_path):
     assert read_measurement(folder).runs[0].name == "sub/a.csv"
 
 
+def test_manifest_key_given_twice_refused(tmp_path):
+    text = f"format: {MEASUREMENT_FORMAT}\nruns:\n  - file: {RUN}\n    speed_kmh: 40.0\n    speed_kmh: 50.0\n"
+    assert _error(_make(tmp_path, manifest=text)) == (
+        "manifest.yaml: line 5: duplicate key 'speed_kmh' (first given on line 4)")
+
+
 def test_file_missing_key(tmp_path):
     man = _manifest([{"speed_kmh": 40.0}])
     assert _error(_make(tmp_path, manifest=man)) == "manifest.yaml: runs[0].file: missing"
