@@ -15,6 +15,7 @@ from typing import Any
 
 from monorail_exu.diagnosis.synth import EFFECTS, flag_name, synthesize, write_truth
 from monorail_exu.errors import UsageError
+from monorail_exu.files.results import check_file_target
 
 _PARAMETER_FLAGS = {
     "eccentricity_mm": "wheel_oor: in-phase equivalent eccentricity, mm (default 3)",
@@ -126,6 +127,7 @@ def synth_command(args) -> int:
             raise UsageError(f"--truth {truth_path}: is a folder")
         if truth_path.exists() and not args.force:
             raise UsageError(f"--truth {truth_path}: exists (use --force to replace it)")
+        check_file_target(truth_path, force=True)   # a path under a file, no permission
     result = synthesize(
         args.effect, parameters, speeds_kmh=speeds, out=out,
         duration_s=_float_arg("--duration-s", args.duration_s),

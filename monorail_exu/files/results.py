@@ -20,7 +20,7 @@ from monorail_exu.errors import CaseError, OutputError
 from monorail_exu.files.atomic import folder_mode
 from monorail_exu.files.plain import write_json, write_yaml
 
-__all__ = ["check_target", "staged_folder", "write_json", "write_yaml"]
+__all__ = ["check_file_target", "check_target", "staged_folder", "write_json", "write_yaml"]
 
 
 def check_target(out: str | os.PathLike, force: bool) -> None:
@@ -40,13 +40,37 @@ def check_target(out: str | os.PathLike, force: bool) -> None:
             raise OutputError(f"{out}: exists and is not a folder")
         if any(out.iterdir()) and not force:
             raise CaseError(f"{out}: folder is not empty (use --force to replace it)")
-    parent = out.absolute().parent
+    _check_creatable(out, "folder")
+
+
+def check_file_target(path: str | os.PathLike, force: bool) -> None:
+    """Refuse a file that could not be written, before any work is done.
+
+    Raises
+    ------
+    CaseError
+        ``path`` exists and ``force`` is not set.
+    OutputError
+        ``path`` is a folder, lies under a file, or its nearest existing ancestor
+        folder is not writable.
+    """
+    path = Path(path)
+    if path.is_dir():
+        raise OutputError(f"{path}: is a folder, not a file")
+    if path.exists() and not force:
+        raise CaseError(f"{path}: exists (use --force to replace it)")
+    _check_creatable(path, "file")
+
+
+def _check_creatable(path: Path, kind: str) -> None:
+    """``path`` can be created: its nearest existing ancestor is a writable folder."""
+    parent = path.absolute().parent
     while not parent.exists():
         parent = parent.parent
     if not parent.is_dir():
-        raise OutputError(f"{out}: cannot create the folder: {parent} is a file, not a folder")
+        raise OutputError(f"{path}: cannot create the {kind}: {parent} is a file, not a folder")
     if not os.access(parent, os.W_OK | os.X_OK):
-        raise OutputError(f"{out}: cannot write into {parent} (permission denied)")
+        raise OutputError(f"{path}: cannot write into {parent} (permission denied)")
 
 
 @contextmanager

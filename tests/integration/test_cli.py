@@ -237,3 +237,14 @@ def test_toolkit_warnings_reach_stderr_as_one_line(capsys):
     finally:
         stages.setLevel(level)
     assert capsys.readouterr().err == "info: synthetic field test\n"
+
+
+def test_synth_truth_under_a_file_refused_before_the_data_set_is_made(tmp_path, capsys):
+    blocker = tmp_path / "a_file"
+    blocker.write_text("x")
+    out = tmp_path / "set"
+    truth = blocker / "truth.yaml"
+    line = _refused(["synth", "--effect", "none", "--out", str(out), "--truth", str(truth), "--quiet"], capsys,
+                    must_contain="is a file, not a folder")
+    assert line == f"error: {truth}: cannot create the file: {blocker} is a file, not a folder"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["a_file"]

@@ -102,3 +102,18 @@ def test_decode_utf8_names_the_line():
     assert decode_utf8("\ufeffé\n".encode(), "a.yaml", CaseError) == "é\n"
     with pytest.raises(CaseError, match=r"^a\.yaml: line 2: not UTF-8 text \(invalid start byte\)$"):
         decode_utf8(b"ok\n\xff\n", "a.yaml", CaseError)
+
+
+def test_check_file_target(tmp_path):
+    from monorail_exu.files.results import check_file_target
+
+    blocker = tmp_path / "file"
+    blocker.write_text("x")
+    with pytest.raises(OutputError, match=r"cannot create the file: .* is a file, not a folder"):
+        check_file_target(blocker / "truth.yaml", force=True)
+    with pytest.raises(OutputError, match="is a folder, not a file"):
+        check_file_target(tmp_path, force=True)
+    with pytest.raises(CaseError, match="exists"):
+        check_file_target(blocker, force=False)
+    check_file_target(blocker, force=True)
+    check_file_target(tmp_path / "new" / "truth.yaml", force=False)
