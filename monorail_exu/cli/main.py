@@ -46,7 +46,11 @@ class _StderrLines(logging.Handler):
 
 
 def show_toolkit_log(debug: bool = False) -> None:
-    """Show the toolkit's log records on stderr: WARNING and above, everything with ``debug``."""
+    """Show the toolkit's log records on stderr, one line each.
+
+    WARNING and above; everything with ``debug``; and the records of a toolkit logger
+    a command sets to a level of its own (e.g. INFO for its stages).
+    """
     for handler in [h for h in log.handlers if isinstance(h, _StderrLines)]:
         log.removeHandler(handler)
     log.addHandler(_StderrLines(debug))

@@ -248,3 +248,28 @@ def test_synth_truth_under_a_file_refused_before_the_data_set_is_made(tmp_path, 
                     must_contain="is a file, not a folder")
     assert line == f"error: {truth}: cannot create the file: {blocker} is a file, not a folder"
     assert sorted(p.name for p in tmp_path.iterdir()) == ["a_file"]
+
+
+def test_progress_bar_only_on_a_terminal(monkeypatch):
+    import io
+    import sys
+
+    from monorail_exu.simulation.run import progress_bar
+
+    class Terminal(io.StringIO):
+        def isatty(self):
+            return True
+
+    class Pipe(io.StringIO):
+        def isatty(self):
+            return False
+
+    for stream, shown in ((Terminal(), True), (Pipe(), False)):
+        monkeypatch.setattr(sys, "stderr", stream)
+        with progress_bar(10.0, "case", enabled=True) as bar:
+            bar.update(5)
+        assert bool(stream.getvalue()) is shown
+        before = stream.getvalue()
+        with progress_bar(10.0, "case", enabled=False) as bar:   # --quiet
+            bar.update(5)
+        assert stream.getvalue() == before
