@@ -2,7 +2,7 @@
 
 Parses the flags, calls :func:`monorail_exu.diagnosis.synth.synthesize`, prints a line
 per run and writes the truth only to an explicit ``--truth FILE`` outside the data set.
-Bad input raises :class:`~monorail_exu.errors.CaseError` before anything is written (the
+A bad flag raises :class:`~monorail_exu.errors.UsageError` before anything is written (the
 main command line prints it as one line, exit 2).
 """
 from __future__ import annotations
@@ -15,7 +15,8 @@ from typing import Any
 from monorail_exu.diagnosis.effects import CATALOGUE
 from monorail_exu.diagnosis.effects.base import flag
 from monorail_exu.diagnosis.synth import synthesize, write_truth
-from monorail_exu.errors import CaseError
+from monorail_exu.errors import UsageError
+from monorail_exu.files.results import check_file_target
 
 
 def _parameter_flags() -> dict[str, str]:
@@ -71,9 +72,9 @@ def _float_arg(flag: str, text: str) -> float:
     try:
         value = float(text)
     except (TypeError, ValueError):
-        raise CaseError(f"{flag}: expected a number (got {text!r})") from None
+        raise UsageError(f"{flag}: expected a number (got {text!r})") from None
     if not math.isfinite(value):
-        raise CaseError(f"{flag}: expected a finite number (got {text!r})")
+        raise UsageError(f"{flag}: expected a finite number (got {text!r})")
     return value
 
 
@@ -86,7 +87,7 @@ def _parse_noise(text: str | None):
     for item in text.split(","):
         key, sep, value = item.partition("=")
         if not sep or not key.strip():
-            raise CaseError(f"--noise-density: expected a number or KEY=X,... (got {text!r})")
+            raise UsageError(f"--noise-density: expected a number or KEY=X,... (got {text!r})")
         out[key.strip()] = _float_arg("--noise-density", value)
     return out
 
@@ -108,22 +109,23 @@ def synth_command(args) -> int:
     try:
         speeds = [float(v) for v in args.speeds.split(",") if v.strip()]
     except ValueError:
-        raise CaseError(f"--speeds: expected comma-separated km/h, e.g. 40,50,60 (got {args.speeds!r})") from None
+        raise UsageError(f"--speeds: expected comma-separated km/h, e.g. 40,50,60 (got {args.speeds!r})") from None
     if args.single_run:
         speeds = speeds[:1]
     seed_text = str(args.seed).strip()
     if not seed_text.isdigit():
-        raise CaseError(f"--seed: expected a non-negative integer (got {args.seed!r})")
+        raise UsageError(f"--seed: expected a non-negative integer (got {args.seed!r})")
     out = Path(args.out)
     truth_path = Path(args.truth) if args.truth else None
     if truth_path is not None:
         if _inside(truth_path, out):
-            raise CaseError(f"--truth {truth_path}: must not be inside the data set {out} "
+            raise UsageError(f"--truth {truth_path}: must not be inside the data set {out} "
                             "(the diagnosis must not see it)")
         if truth_path.is_dir():
-            raise CaseError(f"--truth {truth_path}: is a folder")
+            raise UsageError(f"--truth {truth_path}: is a folder")
         if truth_path.exists() and not args.force:
-            raise CaseError(f"--truth {truth_path}: exists (use --force to replace it)")
+            raise UsageError(f"--truth {truth_path}: exists (use --force to replace it)")
+        check_file_target(truth_path, force=True)   # a path under a file, no permission
     result = synthesize(
         args.effect, parameters, speeds_kmh=speeds, out=out,
         duration_s=_float_arg("--duration-s", args.duration_s),

@@ -15,12 +15,14 @@ from pydantic import BaseModel, ConfigDict, ValidationError
 
 from monorail_exu.config.keys import format_key
 from monorail_exu.errors import CaseError
+from monorail_exu.files.text import DuplicateKeyError, UniqueKeyLoader, decode_utf8
 
 
 class Strict(BaseModel):
-    """Base model: unknown keys are errors, values are validated on assignment."""
+    """Base model: unknown keys and non-finite numbers (``.inf``, ``.nan``) are errors,
+    values are validated on assignment."""
 
-    model_config = ConfigDict(extra="forbid", validate_assignment=True, populate_by_name=True)
+    model_config = ConfigDict(extra="forbid", validate_assignment=True, populate_by_name=True, allow_inf_nan=False)
 
 
 def _allowed_keys(model: type[BaseModel], loc: tuple) -> list[str]:
@@ -96,16 +98,20 @@ def validate_model(model: type[BaseModel], data: Any, source: str):
 
 
 def read_yaml(path: str | Path) -> dict:
-    """Read a YAML mapping; a missing file or a syntax error is a CaseError."""
+    """Read a YAML mapping (UTF-8, no duplicate keys); any problem is a one-line CaseError."""
     path = Path(path)
     try:
-        text = path.read_text(encoding="utf-8")
+        data = path.read_bytes()
     except FileNotFoundError:
         raise CaseError(f"{path}: file not found") from None
     except OSError as exc:
         raise CaseError(f"{path}: cannot read ({exc.strerror})") from None
+    text = decode_utf8(data, str(path), CaseError)
     try:
-        data = yaml.safe_load(text)
+        data = yaml.load(text, Loader=UniqueKeyLoader)
+    except DuplicateKeyError as exc:
+        mark = exc.problem_mark
+        raise CaseError(f"{path}: line {mark.line + 1}, column {mark.column + 1}: {exc.problem}") from None
     except yaml.YAMLError as exc:
         mark = getattr(exc, "problem_mark", None)
         where = f"line {mark.line + 1}, column {mark.column + 1}: " if mark else ""

@@ -38,14 +38,11 @@ import copy
 import difflib
 import logging
 import math
-import os
-import tempfile
 from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
-import yaml
 
 from monorail_exu.diagnosis.effects import beam_span, flexible_mode, get_effect, local_defect, mismatch, wheel
 from monorail_exu.diagnosis.effects.base import flag, is_finite_number
@@ -417,14 +414,12 @@ def synthesize(effect: str, parameters: dict | None = None, speeds_kmh=(40, 50, 
         check_target(Path(out), force)
 
     # -- simulate, add sensor noise ---------------------------------------------------
-    from tqdm.auto import tqdm
-
-    from monorail_exu.simulation.run import TAIL_S, simulate_run
+    from monorail_exu.simulation.run import TAIL_S, progress_bar, simulate_run
 
     responses = []
     runs_truth = []
     per_run = case.run.run_in_s + duration_s + TAIL_S
-    bar = tqdm(total=round(len(speeds) * per_run), unit="s sim", desc="synth", disable=not progress, leave=False)
+    bar = progress_bar(len(speeds) * per_run, "synth", progress)
     try:
         for k, v in enumerate(speeds):
             bar.set_postfix_str(f"{v:g} km/h")
@@ -486,15 +481,7 @@ def synthesize(effect: str, parameters: dict | None = None, speeds_kmh=(40, 50, 
 
 def write_truth(path, truth: dict) -> Path:
     """Write a truth mapping as YAML (atomically: a temporary file, then a rename)."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    text = yaml.safe_dump(truth, sort_keys=False, allow_unicode=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8") as fh:
-            fh.write(text)
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
-    return path
+    from monorail_exu.files.plain import write_yaml
+
+    write_yaml(path, truth)
+    return Path(path)

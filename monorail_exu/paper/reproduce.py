@@ -14,12 +14,12 @@ from __future__ import annotations
 import logging
 from pathlib import Path
 
-import numpy as np
 from matplotlib.figure import Figure
 
 from monorail_exu.analysis.sperling import sperling_index
 from monorail_exu.files.measurement import write_measurement
 from monorail_exu.files.results import staged_folder, write_json
+from monorail_exu.files.tables import write_columns, write_rows
 from monorail_exu.paper.field_test import synthetic_field_test
 from monorail_exu.paper.figures import (
     fig02_irregularity,
@@ -46,21 +46,9 @@ log = logging.getLogger(__name__)
 
 def _write_csv(path: Path, rows: list[dict] | dict) -> None:
     if isinstance(rows, dict):   # columns of equal length
-        cols = list(rows)
-        data = np.column_stack([np.asarray(rows[c], dtype=float) for c in cols])
-        np.savetxt(path, data, delimiter=",", header=",".join(cols), comments="", fmt="%.9g")
-        return
-    cols = list(rows[0])
-    lines = [",".join(cols)]
-    for r in rows:
-        lines.append(",".join(_cell(r[c]) for c in cols))
-    path.write_text("\n".join(lines) + "\n", encoding="utf-8")
-
-
-def _cell(v) -> str:
-    if isinstance(v, float):
-        return "" if np.isnan(v) else f"{v:.6g}"
-    return str(v)
+        write_columns(path, rows, fmt="%.9g")
+    else:
+        write_rows(path, rows, float_format="%.6g")
 
 
 def _save(fig: Figure, path: Path) -> None:

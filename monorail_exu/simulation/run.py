@@ -14,8 +14,10 @@ from tqdm.auto import tqdm
 
 from monorail_exu.config.case import Case
 from monorail_exu.files.measurement import write_measurement
-from monorail_exu.files.results import check_target, staged_folder, write_json, write_yaml
-from monorail_exu.model.from_case import model_for_case
+from monorail_exu.files.plain import write_json, write_yaml
+from monorail_exu.files.results import check_target, staged_folder
+from monorail_exu.files.tables import write_columns
+from monorail_exu.model.from_case import model_for_case, track_surfaces_for
 from monorail_exu.model.solver import SolverSettings, solve, to_response
 from monorail_exu.response import Response
 from monorail_exu.simulation.metrics import run_metrics
@@ -96,9 +98,37 @@ class CaseResult:
         return [r.response for r in self.runs]
 
 
+def progress_bar(total_s: float, desc: str, enabled: bool):
+    """A progress bar of simulated seconds on stderr (tqdm).
+
+    It stays silent unless ``enabled`` and stderr is a terminal (a log file or a
+    pipe gets no progress lines).
+    """
+    return tqdm(total=round(total_s), unit="s sim", desc=desc, leave=False, disable=None if enabled else True)
+
+
 def run_file_name(speed_kmh: float) -> str:
     """CSV file name of the run at one speed: ``run_60kmh.csv``."""
     return f"run_{speed_kmh:g}kmh.csv"
+
+
+def check_case(case: Case) -> None:
+    """Refuse, before any work, what a run of ``case`` would refuse once under way.
+
+    On top of the checks of :class:`~monorail_exu.config.case.Case` (ranges, the
+    memory budget): a measured track profile must read cleanly and cover the beam
+    every tyre runs over at every speed.
+
+    Raises
+    ------
+    CaseError
+        One line naming the file and the problem.
+    """
+    if case.track.profile_csv is None:
+        return
+    total = case.run.run_in_s + case.run.duration_s + TAIL_S
+    for speed in case.run.speeds_kmh:
+        track_surfaces_for(case, speed / 3.6, total)
 
 
 def simulate_run(case: Case, speed_kmh: float, progress=None) -> RunResult:
@@ -120,7 +150,8 @@ def simulate_run(case: Case, speed_kmh: float, progress=None) -> RunResult:
     model = model_for_case(case, speed_kmh, duration_s=total)
     model.progress = progress
     log.info("%s: %g km/h, %d steps of %g s", case.name, speed_kmh, n_steps, settings.step_s)
-    solution = solve(model, settings, n_steps * settings.step_s)
+    solution = solve(model, settings, n_steps * settings.step_s, record_start_s=run.run_in_s,
+                     record_s=run.duration_s)
     circumference = float(np.mean(model.rolling_circumference))
     name = run_file_name(speed_kmh)
     metadata = {"rolling_circumference_m": circumference,
@@ -202,10 +233,7 @@ def write_case_results(result: CaseResult, folder: Path) -> None:
     if case.output.forces:
         (folder / "forces").mkdir()
         for r in result.runs:
-            columns = list(r.forces)
-            data = np.column_stack([r.forces[c] for c in columns])
-            np.savetxt(folder / "forces" / r.name.replace("run_", "forces_"), data, delimiter=",",
-                       header=",".join(columns), comments="", fmt="%.9g")
+            write_columns(folder / "forces" / r.name.replace("run_", "forces_"), r.forces, fmt="%.9g")
     if case.output.plots:
         from monorail_exu.simulation.run_plots import plot_run_spectra
 
@@ -231,7 +259,7 @@ def run_case(case: Case, out: str | Path | None = None, force: bool = False, pro
         Results folder (default ``results/<case name>/``). It is created if missing; an
         existing empty folder is fine, a non-empty one is refused unless ``force``.
     progress : bool
-        Show a progress bar (simulated seconds) on stderr.
+        Show a progress bar (simulated seconds) on stderr, if stderr is a terminal.
     write : bool
         False: return the results without writing anything.
 
@@ -240,12 +268,12 @@ def run_case(case: Case, out: str | Path | None = None, force: bool = False, pro
     CaseResult
     """
     out = Path(out) if out is not None else default_out(case)
+    check_case(case)
     if write:
         check_target(out, force)
     total = len(case.run.speeds_kmh) * (case.run.run_in_s + case.run.duration_s + TAIL_S)
     runs = []
-    with tqdm(total=round(total), unit="s sim", disable=not progress, leave=False,
-              desc=case.name) as bar:
+    with progress_bar(total, case.name, progress) as bar:
         for speed in case.run.speeds_kmh:
             bar.set_postfix_str(f"{speed:g} km/h")
             done_before = bar.n

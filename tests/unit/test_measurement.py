@@ -10,7 +10,6 @@ import pytest
 import yaml
 
 from monorail_exu.errors import MeasurementError
-from monorail_exu.files import measurement as mm
 from monorail_exu.files.measurement import (
     MEASUREMENT_FORMAT,
     Measurement,
@@ -285,6 +284,33 @@ def test_file_not_a_string(tmp_path, file):
     man = _manifest([{"file": file, "speed_kmh": 40.0}])
     msg = _error(_make(tmp_path, manifest=man))
     assert msg.startswith("manifest.yaml: runs[0].file: must be a string")
+
+
+@pytest.mark.parametrize("where", ["../outside.csv", "absolute", "sub/../../outside.csv", "C:\\outside.csv"])
+def test_file_outside_the_folder_refused(tmp_path, where):
+    outside = tmp_path / "outside.csv"
+    t = _time()
+    outside.write_text(_csv_text(t, _columns(t)))
+    file = str(outside) if where == "absolute" else where
+    folder = tmp_path / "set"
+    folder.mkdir()
+    msg = _error(_make(folder, manifest=_manifest([{"file": file, "speed_kmh": 40.0}])))
+    assert msg == (f"manifest.yaml: runs[0].file: {file!r} is not a path inside the data-set folder "
+                   "(absolute paths and '..' are refused)")
+
+
+def test_file_in_a_subfolder_accepted(tmp_path):
+    t = _time()
+    (tmp_path / "sub").mkdir()
+    (tmp_path / "sub" / "a.csv").write_text(_csv_text(t, _columns(t)))
+    folder = _make(tmp_path, manifest=_manifest([{"file": "sub/a.csv", "speed_kmh": 40.0}]))
+    assert read_measurement(folder).runs[0].name == "sub/a.csv"
+
+
+def test_manifest_key_given_twice_refused(tmp_path):
+    text = f"format: {MEASUREMENT_FORMAT}\nruns:\n  - file: {RUN}\n    speed_kmh: 40.0\n    speed_kmh: 50.0\n"
+    assert _error(_make(tmp_path, manifest=text)) == (
+        "manifest.yaml: line 5: duplicate key 'speed_kmh' (first given on line 4)")
 
 
 def test_file_missing_key(tmp_path):
@@ -599,7 +625,7 @@ def test_interrupted_write_leaves_no_manifest(tmp_path, monkeypatch):
             raise KeyboardInterrupt
         return real(*args, **kwargs)
 
-    monkeypatch.setattr(mm.np, "savetxt", failing)
+    monkeypatch.setattr(np, "savetxt", failing)
     with pytest.raises(KeyboardInterrupt):
         write_measurement(tmp_path, [_response(40.0, seed=3), _response(50.0, seed=3)])
     names = sorted(p.name for p in tmp_path.iterdir())
