@@ -5,13 +5,11 @@ cache, :class:`monorail_exu.studies.tasks.TaskStore`), ``study.partial.csv`` whi
 tasks are missing (rewritten as they finish), ``study.csv`` once every task has
 been computed (the partial table is then moved there), and ``plots/``
 (:func:`monorail_exu.studies.plots.write_study_plots`). Every file is written
-through :func:`write_text_atomic`.
+through :func:`~monorail_exu.files.atomic.atomic_write_text` (the user's umask).
 """
 from __future__ import annotations
 
 import logging
-import os
-import tempfile
 from pathlib import Path
 from typing import TYPE_CHECKING
 
@@ -19,7 +17,8 @@ import yaml
 
 from monorail_exu import __version__
 from monorail_exu.errors import CaseError
-from monorail_exu.studies.work import plain_value
+from monorail_exu.files.atomic import atomic_write_text
+from monorail_exu.files.plain import plain, write_yaml
 
 if TYPE_CHECKING:
     from monorail_exu.studies.study import Study, Task
@@ -32,23 +31,6 @@ TABLE = "study.csv"
 PARTIAL_TABLE = "study.partial.csv"
 #: The study as run.
 RESOLVED = "study.resolved.yaml"
-
-
-def write_text_atomic(path: Path, text: str) -> None:
-    """Write a file through a temporary file in the same folder and os.replace."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8", newline="") as f:
-            f.write(text)
-        os.replace(tmp, path)
-    except BaseException:
-        try:
-            os.unlink(tmp)
-        except OSError:
-            pass
-        raise
 
 
 def default_study_out(study: Study) -> Path:
@@ -81,27 +63,27 @@ def resolved_document(study: Study, tasks: list[Task]) -> dict:
     doc["variants"] = [{"label": v["label"], "group": v["group"],
                         "changes": v["changes"], "parameters": v["parameters"]} for v in study.variants]
     doc["base_case"] = study.base.resolved()
-    return plain_value(doc)
+    return plain(doc)
 
 
 def write_resolved(out: Path, study: Study, tasks: list[Task]) -> Path:
     """Write ``study.resolved.yaml``; return its path."""
     path = out / RESOLVED
-    write_text_atomic(path, yaml.safe_dump(resolved_document(study, tasks), sort_keys=False, allow_unicode=True))
+    write_yaml(path, resolved_document(study, tasks))
     return path
 
 
 def write_partial_table(out: Path, text: str) -> Path:
     """Write the table of the tasks finished so far as ``study.partial.csv``."""
     path = out / PARTIAL_TABLE
-    write_text_atomic(path, text)
+    atomic_write_text(path, text)
     return path
 
 
 def write_table(out: Path, text: str) -> Path:
     """Write the complete table, ``study.csv``, and remove ``study.partial.csv``."""
     path = out / TABLE
-    write_text_atomic(path, text)
+    atomic_write_text(path, text)
     (out / PARTIAL_TABLE).unlink(missing_ok=True)
     return path
 

@@ -11,6 +11,7 @@ from typing import Any
 
 from monorail_exu import __version__
 from monorail_exu.errors import CaseError
+from monorail_exu.files.atomic import atomic_write_text
 from monorail_exu.studies.executors import (
     DaskConnection,
     connect_dask,
@@ -27,7 +28,6 @@ from monorail_exu.studies.folder import (
     write_partial_table,
     write_resolved,
     write_table,
-    write_text_atomic,
 )
 from monorail_exu.studies.study import Study, Task
 from monorail_exu.studies.table import table_columns, table_text, task_rows
@@ -84,7 +84,7 @@ class StudyResult:
     def to_csv(self, path: str | Path) -> Path:
         """Write the rows as CSV (atomically); return the path."""
         path = Path(path)
-        write_text_atomic(path, table_text(self.study, self.rows))
+        atomic_write_text(path, table_text(self.study, self.rows))
         return path
 
 
@@ -202,7 +202,7 @@ def _run(study: Study, out: Path, workers: int | None, dask: DaskConnection | No
         nonlocal bar
         if bar is None:
             bar = tqdm(total=len(pending), unit="task", desc=study.name, file=sys.stderr,
-                       disable=not progress, dynamic_ncols=True, smoothing=0.05)
+                       disable=None if progress else True, dynamic_ncols=True, smoothing=0.05)
 
     def on_result(task: Task, metrics: dict | None, error: str | None, tb: str) -> None:
         nonlocal finished

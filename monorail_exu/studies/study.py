@@ -11,9 +11,9 @@ from dataclasses import dataclass, field
 
 from monorail_exu.config.case import Case
 from monorail_exu.errors import CaseError
+from monorail_exu.files.plain import plain
 from monorail_exu.studies.tasks import profile_digest, task_key
 from monorail_exu.studies.variants import unique_labels
-from monorail_exu.studies.work import plain_value
 
 STUDY_FORMAT = "monorail-study/1"
 
@@ -92,7 +92,7 @@ class Study:
         if mode not in ("time", "linear"):
             raise CaseError(f"study {name}: mode: expected 'time' or 'linear' (got {mode!r})")
         labels = list(labels) if labels is not None else [f"variant_{i}" for i in range(len(cases))]
-        parameters = [plain_value(dict(p)) for p in parameters] if parameters is not None else [{} for _ in cases]
+        parameters = [plain(dict(p)) for p in parameters] if parameters is not None else [{} for _ in cases]
         if len(labels) != len(cases) or len(parameters) != len(cases):
             raise CaseError(f"study {name}: labels and parameters must have one entry per case")
         speeds = [float(s) for s in (speeds_kmh if speeds_kmh is not None else cases[0].run.speeds_kmh)]

@@ -16,7 +16,8 @@ from pathlib import Path
 
 from monorail_exu import __version__
 from monorail_exu.config.case import Case
-from monorail_exu.studies.folder import write_text_atomic
+from monorail_exu.files.atomic import atomic_write_text
+from monorail_exu.files.plain import json_text
 
 log = logging.getLogger(__name__)
 
@@ -96,7 +97,7 @@ class TaskStore:
 
     def save(self, key: str, record: dict, error: bool = False) -> None:
         """Store a task's record (atomically); a success removes an earlier failure."""
-        write_text_atomic(self.path(key, error), json.dumps(record, indent=1, sort_keys=False) + "\n")
+        atomic_write_text(self.path(key, error), json_text(record, indent=1) + "\n")
         if not error:
             try:
                 self.path(key, error=True).unlink()

@@ -10,13 +10,15 @@ import traceback
 from pathlib import Path
 
 from monorail_exu.config.case import Case
+from monorail_exu.errors import MonorailError
+from monorail_exu.files.plain import plain
 
 #: Metrics of a task that measure the computer, not the vehicle (they differ between
 #: identical runs).
 TIMING_KEYS = ("solver_wall_s", "real_time_factor", "task_wall_s")
 
 
-class TaskError(Exception):
+class TaskError(MonorailError):
     """A task failed; carries the original exception's type, message and traceback
     as text (picklable whatever the original was)."""
 
@@ -82,26 +84,4 @@ def run_task(case_data: dict, source: str, folder: str, speed_kmh: float, mode: 
     except Exception as exc:
         raise TaskError(f"{type(exc).__name__}: {exc}", traceback.format_exc()) from None
     metrics["task_wall_s"] = time.perf_counter() - start
-    return {k: plain_value(v) for k, v in metrics.items()}
-
-
-def plain_value(v):
-    """A metric or parameter value as a plain Python value (numpy scalars and arrays
-    become float / int / list)."""
-    if v is None or isinstance(v, (bool, str)):
-        return v
-    if isinstance(v, int):
-        return int(v)
-    if isinstance(v, float):
-        return float(v)
-    if isinstance(v, (list, tuple)):
-        return [plain_value(x) for x in v]
-    if isinstance(v, dict):
-        return {str(k): plain_value(x) for k, x in v.items()}
-    if hasattr(v, "tolist"):
-        return plain_value(v.tolist())
-    try:
-        return float(v)
-    except (TypeError, ValueError):
-        return str(v)
-
+    return plain(metrics)

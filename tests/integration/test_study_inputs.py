@@ -221,3 +221,17 @@ def test_load_study_raises_for_a_missing_base(tmp_path):
         f"{path}: mode: Input should be 'time' or 'linear' (got 'fast')",
         f"{path}: base: case file 'nowhere.yaml' not found (looked for {tmp_path / 'nowhere.yaml'})",
     ]
+
+
+def test_study_files_get_the_users_umask(tmp_path, stand_in):
+    import os
+
+    out = tmp_path / "out"
+    old = os.umask(0o022)
+    try:
+        run_study(load_study(write_study(tmp_path, TINY)), out=out, workers=1, progress=False)
+    finally:
+        os.umask(old)
+    written = [out / "study.csv", out / "study.resolved.yaml", *sorted((out / "tasks").iterdir())]
+    assert len(written) > 2
+    assert {oct(p.stat().st_mode & 0o777) for p in written} == {"0o644"}
