@@ -84,7 +84,31 @@ class Bogie(Strict):
     cog_height: float
 
 
+class Reservoir(Strict):
+    """The surge reservoir of ``air_spring.model: reservoir`` (see
+    :mod:`monorail_exu.model.air_spring`); defaults are assumptions, see docs/references.md."""
+
+    stiffness_ratio: float = Field(
+        2.0, gt=1.0, description="k_inf / k_0: vertical stiffness with the orifice closed (high frequency) over "
+                                 "the static vertical_stiffness, dimensionless (> 1)")
+    max_loss_frequency_hz: Positive = Field(
+        1.5, description="frequency of the largest loss angle of the air spring's dynamic stiffness, Hz")
+
+
 class AirSpring(Strict):
+    """Secondary suspension, per spring.
+
+    ``model: kelvin_voigt`` (default): vertical_stiffness in parallel with
+    vertical_damping. ``model: reservoir``: vertical_stiffness (the static stiffness)
+    and vertical_damping in parallel with a reservoir branch, a volume stiffness in
+    series with an orifice damper (one internal coordinate per spring).
+    """
+
+    model: Literal["kelvin_voigt", "reservoir"] = Field(
+        "kelvin_voigt", description="vertical air-spring element: kelvin_voigt (spring and damper in parallel) or "
+                                    "reservoir (three-element model with a surge reservoir)")
+    reservoir: Reservoir = Field(default_factory=Reservoir,
+                                 description="surge reservoir parameters (used with model: reservoir)")
     per_bogie: Literal[2] = 2
     lateral_spacing: Positive
     height: float

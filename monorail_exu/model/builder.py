@@ -3,8 +3,10 @@
 Bodies: the car body and two bogie frames, rigid with 6 degrees of freedom each
 (Tait-Bryan nodes; the vehicle stays near its reference pose in a frame that moves
 with it at the running speed). Per bogie: two air springs and a traction link
-(Cartesian spring-dampers between the bodies, preloaded to carry the car body) and
-the tyres, all of them in one :class:`~monorail_exu.model.tyres.RollingTyreSet` element.
+(Cartesian spring-dampers between the bodies, preloaded to carry the car body; with
+``air_spring.model: reservoir`` also a reservoir branch per spring, see
+:mod:`monorail_exu.model.air_spring`) and the tyres, all of them in one
+:class:`~monorail_exu.model.tyres.RollingTyreSet` element.
 
 How the tyres are integrated: their linearization about static equilibrium (radial
 spring and damper, slip damping C/v, steering terms) is a constant stiffness and
@@ -40,6 +42,7 @@ from exudyn.itemInterface import (
 from monorail_exu.config.vehicle import Vehicle
 from monorail_exu.inputs.excitation import TyreInputs, ramp
 from monorail_exu.inputs.wheels import Harmonic, harmonic_sum
+from monorail_exu.model.air_spring import add_reservoir_branches
 from monorail_exu.model.layout import (
     BOGIES,
     air_spring_points,
@@ -48,6 +51,7 @@ from monorail_exu.model.layout import (
     sensor_body,
     traction_link_points,
     tyre_layout,
+    vertical_row,
 )
 from monorail_exu.model.tyres import RollingTyreSet
 
@@ -92,6 +96,7 @@ class Model:
     deflection: np.ndarray | None = None
     last_time: float = 0.0
     progress: object = None   # callable(t) called about once per simulated second
+    reservoir: dict | None = None  # node, names, branch of the air springs' reservoir branches
 
     @property
     def step(self) -> float:
@@ -157,13 +162,15 @@ def build_model(vehicle: Vehicle, speed_kmh: float, inputs: TyreInputs, harmonic
     tyres = RollingTyreSet(specs, n_bogies=len(b_pos), cog=b_pos, speed=speed)
     oT, nS, K_lin, C_lin = _add_tyres(mbs, vehicle, tyres, bogie_nodes)
     bending = _add_bending_mode(mbs, vehicle, nC, bogie_nodes) if cb.bending.enabled else None
+    reservoir = (add_reservoir_branches(mbs, vehicle, nC, bogie_nodes, bending)
+                 if vehicle.air_spring.model == "reservoir" else None)
     sensors = _add_sensors(mbs, vehicle, oC, bogie_bodies)
 
     mbs.Assemble()
     ltg = np.array(mbs.systemData.GetObjectLTGODE2(oT), dtype=int)
     model = Model(SC, mbs, vehicle, speed, tyres, oT, ltg, K_lin, C_lin, inputs, sensors, spring_sensors,
                   {"carbody": nC, "bogies": bogie_nodes, "spin": nS}, bending, list(harmonics),
-                  radius_deviation, ramp_s)
+                  radius_deviation, ramp_s, reservoir=reservoir)
     if record_forces:
         model.normal_force = np.zeros((len(inputs.time), tyres.n))
         model.deflection = np.zeros((len(inputs.time), tyres.n))
@@ -243,12 +250,6 @@ def _add_sensors(mbs, vehicle: Vehicle, carbody, bogie_bodies) -> dict:
     return sensors
 
 
-def _vertical_row(point: np.ndarray, cog: np.ndarray) -> np.ndarray:
-    """Vertical displacement of a body point per (x, y, z, rx, ry, rz): z + (theta x r).z."""
-    r = point - cog
-    return np.array([0.0, 0.0, 1.0, r[1], -r[0], 0.0])
-
-
 def _add_bending_mode(mbs, vehicle: Vehicle, carbody_node, bogie_nodes) -> dict:
     """The car body's first vertical bending mode as one modal coordinate.
 
@@ -274,8 +275,8 @@ def _add_bending_mode(mbs, vehicle: Vehicle, carbody_node, bogie_nodes) -> dict:
     c_pos, b_pos = carbody_cog(vehicle), bogie_cogs(vehicle)
     for b, point in air_spring_points(vehicle):
         row = np.zeros(n)   # compression of the spring from rigid motion: z_bogie - z_carbody
-        row[6 + 6 * b:12 + 6 * b] = _vertical_row(point, b_pos[b])
-        row[0:6] -= _vertical_row(point, c_pos)
+        row[6 + 6 * b:12 + 6 * b] = vertical_row(point, b_pos[b])
+        row[0:6] -= vertical_row(point, c_pos)
         phi = float(mode_shape(point[0], cb.length))
         for mat, coef in ((K, a.vertical_stiffness), (C, a.vertical_damping)):
             mat[-1, -1] += coef * phi * phi

@@ -99,3 +99,10 @@ def sensor_body(sensor: str) -> tuple[str, int | None]:
     if body == "carbody":
         return "carbody", None
     return "bogie", BOGIES.index(place)
+
+
+def vertical_row(point: np.ndarray, cog: np.ndarray) -> np.ndarray:
+    """Vertical displacement of a body point per (x, y, z, rx, ry, rz) of its body's node,
+    small rotations: z + (theta x r).z with r = point - cog, m per m (rad)."""
+    r = point - cog
+    return np.array([0.0, 0.0, 1.0, r[1], -r[0], 0.0])

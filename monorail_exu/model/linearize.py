@@ -59,6 +59,10 @@ def coordinate_labels(model: Model) -> list[str]:
         labels[start + k] = f"spin_{k}"
     if model.bending is not None:
         labels[mbs.GetNodeODE2Index(model.bending["node"])] = "carbody_bending"
+    if model.reservoir is not None:
+        start = mbs.GetNodeODE2Index(model.reservoir["node"])
+        for k, name in enumerate(model.reservoir["names"]):
+            labels[start + k] = name
     return labels
 
 
