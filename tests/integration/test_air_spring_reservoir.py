@@ -1,6 +1,7 @@
 """The reservoir air spring (``air_spring.model: reservoir``): its Exudyn branch under a
-forced harmonic motion against the closed-form three-element model, the linear path
-against the closed-form two-degree-of-freedom rig, and the reference vehicle unchanged."""
+forced harmonic motion against the closed-form three-element model; the linear path and
+the time-domain one-bogie rig against the closed-form two-degree-of-freedom rig with that
+spring."""
 import exudyn as exu
 import numpy as np
 import pytest
@@ -13,6 +14,7 @@ from exudyn.itemInterface import (
     SensorObject,
 )
 
+from monorail_exu.analysis.lines import line_amplitude
 from monorail_exu.config.case import load_case
 from monorail_exu.linear.system import LinearSystem
 from monorail_exu.model.air_spring import add_reservoir_branches, dynamic_stiffness
@@ -20,6 +22,7 @@ from monorail_exu.model.from_case import model_for_case
 from monorail_exu.model.layout import bogie_cogs, carbody_cog
 from monorail_exu.model.linearize import coordinate_labels
 from monorail_exu.model.solver import SolverSettings, simulation_settings
+from monorail_exu.simulation.run import simulate_run
 from tests.conftest import CASES
 
 RESERVOIR = {"overrides.air_spring.model": "reservoir"}
@@ -144,3 +147,21 @@ def test_internal_coordinates_are_labelled_and_kelvin_voigt_has_none(reservoir_c
     plain = load_case(CASES / "chongqing_oor.yaml")
     assert model_for_case(plain, 60.0).reservoir is None
     assert not any(lab.endswith("_reservoir") for lab in coordinate_labels(model_for_case(plain, 60.0)))
+
+
+@pytest.fixture(scope="module")
+def reservoir_rig():
+    case = load_case(CASES / "rig_one_bogie.yaml").with_overrides(RESERVOIR)
+    return case, simulate_run(case, case.run.speeds_kmh[0])
+
+
+@pytest.mark.parametrize("f_hz", [1.0, 2.0, 5.6, 10.0, 20.0])
+def test_time_domain_rig_equals_the_two_dof_rig_with_the_three_element_spring(reservoir_rig, f_hz):
+    case, result = reservoir_rig
+    r = result.response
+    a = case.vehicle.air_spring
+    k = dynamic_stiffness(f_hz, a.vertical_stiffness, a.reservoir.stiffness_ratio,
+                          a.reservoir.max_loss_frequency_hz, a.vertical_damping)
+    car, bogie = np.abs(rig_accelerations(case, f_hz, k)) * case.track.shaker.amplitude_mm * 1e-3
+    assert line_amplitude(r["carbody_front_z"], r.sample_rate_hz, f_hz) == pytest.approx(car, rel=0.01)
+    assert line_amplitude(r["bogie_front_z"], r.sample_rate_hz, f_hz) == pytest.approx(bogie, rel=0.01)
