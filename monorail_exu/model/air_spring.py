@@ -92,7 +92,7 @@ def dynamic_stiffness(frequency_hz, static_stiffness: float, stiffness_ratio: fl
 
     ``K = k_0 + i omega c + k_v i omega tau / (1 + i omega tau)`` (force per displacement
     for x(t) = Re(X exp(i omega t))); its magnitude is the dynamic stiffness, its angle the
-    loss angle. Berg 1999, Eq. for the linearised orifice branch (docs/references.md).
+    loss angle. Berg 1999, the linear, friction-free part (docs/references.md §6).
 
     Parameters
     ----------
