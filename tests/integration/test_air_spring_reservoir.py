@@ -23,7 +23,7 @@ from monorail_exu.model.layout import bogie_cogs, carbody_cog
 from monorail_exu.model.linearize import coordinate_labels
 from monorail_exu.model.solver import SolverSettings, simulation_settings
 from monorail_exu.simulation.run import simulate_run
-from tests.conftest import CASES
+from tests.conftest import CASES, short
 
 RESERVOIR = {"overrides.air_spring.model": "reservoir"}
 
@@ -165,3 +165,19 @@ def test_time_domain_rig_equals_the_two_dof_rig_with_the_three_element_spring(re
     car, bogie = np.abs(rig_accelerations(case, f_hz, k)) * case.track.shaker.amplitude_mm * 1e-3
     assert line_amplitude(r["carbody_front_z"], r.sample_rate_hz, f_hz) == pytest.approx(car, rel=0.01)
     assert line_amplitude(r["bogie_front_z"], r.sample_rate_hz, f_hz) == pytest.approx(bogie, rel=0.01)
+
+
+@pytest.mark.parametrize("bending", [False, True])
+def test_reservoir_vehicle_starts_at_rest_and_its_modal_sweep_equals_the_direct_one(bending):
+    """On a smooth beam nothing moves (the branches carry no static load, the static
+    solver places every internal coordinate); with the car-body bending mode the branch
+    couples to it, and the modal and direct linear sweeps agree."""
+    changes = {**RESERVOIR, "overrides.car_body.bending.enabled": bending}
+    case = load_case(CASES / "chongqing_baseline.yaml", short({"track.scale": 0.0}, run_in=0.0)).with_overrides(changes)
+    result = simulate_run(case, 60.0)
+    for name, x in result.response.channels.items():
+        assert np.max(np.abs(x)) < 1e-6, name
+    f = np.array([1.0, 5.6, 9.0, 20.0])
+    modal = LinearSystem(case, 60.0, channels=["carbody_front_z", "carbody_centre_z"]).transfer(f)
+    direct = LinearSystem(case, 60.0, channels=["carbody_front_z", "carbody_centre_z"], method="direct").transfer(f)
+    np.testing.assert_allclose(modal, direct, rtol=0, atol=1e-9 * np.abs(direct).max())
