@@ -5,7 +5,8 @@ stiffness ``k_0`` (``vertical_stiffness``, the bellows or effective-area stiffne
 is the static stiffness) and its parallel damper ``vertical_damping``, a reservoir branch:
 the volume stiffness ``k_v`` in series with the orifice damping ``c_o`` (the
 three-element model of Berg 1999 without its friction part, the linear model of
-Nishimura's kind; docs/references.md). Its dynamic stiffness is
+Nishimura's kind; docs/references.md §6). ``vertical_damping`` stays a parallel damper
+(§6 says why). Its dynamic stiffness is
 
     K(omega) = k_0 + i omega c + k_v i omega tau / (1 + i omega tau),   tau = c_o / k_v,
 
