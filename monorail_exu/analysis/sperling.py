@@ -152,11 +152,17 @@ def _segments(acc: np.ndarray, fs: float, segment_s: float) -> np.ndarray:
     return acc[: k * n_seg].reshape(k, n_seg)
 
 
-def _spectral_index(segment, fs, direction, fmin, fmax, window) -> float:
+def _line_terms(segment, fs, direction, fmin, fmax, window) -> tuple[np.ndarray, np.ndarray]:
+    """Lines f_i (Hz) of one segment in the band and their terms A_i^3 F(f_i) / f_i
+    (A_i in cm/s^2), i.e. (W_i / 0.896)^10."""
     f, amplitude = amplitude_spectrum(segment, fs, window=window, detrend=True)
     band = (f >= fmin) & (f <= fmax) & (f > 0)
     a_cm = 100.0 * amplitude[band]
-    total = np.sum(a_cm**3 * sperling_weight_function(f[band], direction))
+    return f[band], a_cm**3 * sperling_weight_function(f[band], direction)
+
+
+def _spectral_index(segment, fs, direction, fmin, fmax, window) -> float:
+    total = np.sum(_line_terms(segment, fs, direction, fmin, fmax, window)[1])
     return float(SPERLING_CONSTANT_CM * total**0.1)
 
 
@@ -239,6 +245,66 @@ def sperling_index(acc, fs, direction="vertical", segment_s=5.0, method="spectra
                        for seg in _segments(acc, fs, segment_s)])
     mean = float(values.mean())
     return (mean, values) if return_segments else mean
+
+
+def near_lines(frequency_hz, line_frequencies_hz, half_width_hz: float) -> np.ndarray:
+    """Mask of the frequencies within ``half_width_hz`` (inclusive) of any of the lines, Hz."""
+    f = np.asarray(frequency_hz, dtype=float)
+    lines = np.atleast_1d(np.asarray(line_frequencies_hz, dtype=float))
+    if lines.size == 0:
+        return np.zeros(f.shape, dtype=bool)
+    return np.any(np.abs(f[..., None] - lines) <= half_width_hz, axis=-1)
+
+
+def sperling_line_share(acc, fs, line_frequencies_hz, half_width_hz=0.3, direction="vertical",
+                        segment_s=5.0, fmin=0.5, fmax=40.0, window="boxcar"):
+    """Share of the GB 5599 spectral Sperling sum that lies near given line frequencies.
+
+    With the estimator of :func:`sperling_index` (``method="spectral"``, the same
+    segments, band and window), ``W^10 = sum_i W_i^10`` per segment; the share is
+    ``sum_seg sum_(i near a line) W_i^10 / sum_seg sum_i W_i^10``: the spectral lines
+    f_i with ``|f_i - f_line| <= half_width_hz`` for any line, pooled over the
+    segments. For wheel out-of-round lines ``n v / C`` it says how much of the index
+    the wheels cause.
+
+    Parameters
+    ----------
+    acc : array_like, shape (n,)
+        Acceleration, m/s^2.
+    fs : float
+        Sampling rate, Hz.
+    line_frequencies_hz : array_like
+        Frequencies of the lines, Hz (e.g. ``n v / C``, n = 1, 2, 3).
+    half_width_hz : float
+        Half width of the band around each line, Hz (0.3 Hz: the line and its two
+        neighbours at the 0.2 Hz spacing of 5 s segments).
+    direction, segment_s, fmin, fmax, window
+        As in :func:`sperling_index`.
+
+    Returns
+    -------
+    float
+        Share in [0, 1] (0 for a record without content in the band).
+
+    Notes
+    -----
+    Known answer: two sines of peak A_1 and A_2 (cm/s^2) on spectral lines f_1 (near a
+    line) and f_2 (away from it) give ``W_1^10 / (W_1^10 + W_2^10)`` with
+    ``W_j^10 = 0.896^10 A_j^3 F(f_j) / f_j`` (GB 5599, ``docs/references.md`` §1).
+    """
+    acc = _as_signal(acc, "acc")
+    fs = _positive(fs, "fs")
+    _direction(direction)
+    _window(window, 2)
+    half_width_hz = _positive(half_width_hz, "half_width_hz")
+    if fmax > fs / 2:
+        raise ValueError(f"fmax={fmax} Hz exceeds the Nyquist frequency {fs / 2} Hz")
+    near = total = 0.0
+    for seg in _segments(acc, fs, segment_s):
+        f, terms = _line_terms(seg, fs, direction, fmin, fmax, window)
+        near += float(np.sum(terms[near_lines(f, line_frequencies_hz, half_width_hz)]))
+        total += float(np.sum(terms))
+    return near / total if total > 0 else 0.0
 
 
 def sperling_grade(W):

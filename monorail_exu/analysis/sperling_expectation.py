@@ -19,7 +19,7 @@ from scipy.special import gammaln, hyp1f1
 
 from monorail_exu.analysis.sperling import SPERLING_CONSTANT_CM, sperling_weighting
 
-__all__ = ["RAYLEIGH_THIRD_MOMENT", "sperling_expectation"]
+__all__ = ["RAYLEIGH_THIRD_MOMENT", "sperling_expectation", "sperling_expected_share"]
 
 #: E[A^3] / E[A^2]^1.5 of a Rayleigh amplitude: Gamma(5/2).
 RAYLEIGH_THIRD_MOMENT = float(np.exp(gammaln(2.5)))
@@ -42,6 +42,41 @@ def _rice_moments(nu, ms):
     m3 = np.where(pos, safe ** 1.5 * RAYLEIGH_THIRD_MOMENT * hyp1f1(-1.5, 1.0, -nu2 / safe), nu2 * nu)
     m6 = nu2 ** 3 + 9 * nu2 ** 2 * ms + 18 * nu2 * ms ** 2 + 6 * ms ** 3
     return m3, m6
+
+
+def _line_inputs(frequency_hz, random_ms, deterministic_amplitude):
+    f = np.asarray(frequency_hz, dtype=float)
+    ms = np.broadcast_to(np.asarray(random_ms, dtype=float), f.shape)
+    nu = np.broadcast_to(np.asarray(deterministic_amplitude, dtype=float), f.shape)
+    if np.any(f <= 0) or np.any(ms < 0) or np.any(nu < 0):
+        raise ValueError("frequency_hz must be > 0, random_ms and deterministic_amplitude >= 0")
+    return f, ms, nu
+
+
+def sperling_expected_share(frequency_hz, random_ms, deterministic_amplitude, near, direction="vertical"):
+    """Expected share of the spectral Sperling sum in selected lines: ``E[S_near] / E[S]``.
+
+    The linear-path counterpart of
+    :func:`monorail_exu.analysis.sperling.sperling_line_share` (which pools the sums
+    over segments, so it estimates this ratio of expectations).
+
+    Parameters
+    ----------
+    frequency_hz, random_ms, deterministic_amplitude, direction
+        As in :func:`sperling_expectation`.
+    near : array_like of bool, shape (n_k,)
+        The lines counted in the numerator.
+
+    Returns
+    -------
+    float
+        ``sum_(k near) w_k E[A_k^3] / sum_k w_k E[A_k^3]`` with ``w_k = F(f_k) / f_k``
+        and the Rice moment ``E[A_k^3]``; 0 when the sum vanishes.
+    """
+    f, ms, nu = _line_inputs(frequency_hz, random_ms, deterministic_amplitude)
+    terms = np.asarray(sperling_weighting(f, direction)) / f * _rice_moments(nu, ms)[0]
+    total = float(np.sum(terms))
+    return float(np.sum(terms[np.asarray(near, dtype=bool)]) / total) if total > 0 else 0.0
 
 
 def sperling_expectation(frequency_hz, random_ms, deterministic_amplitude=0.0, direction="vertical",
@@ -86,11 +121,7 @@ def sperling_expectation(frequency_hz, random_ms, deterministic_amplitude=0.0, d
     S. O. Rice, Bell Syst. Tech. J. 24 (1945), part III. Checked against a Monte-Carlo
     mean of :func:`~monorail_exu.analysis.sperling.sperling_index` (within 0.15 %).
     """
-    f = np.asarray(frequency_hz, dtype=float)
-    ms = np.broadcast_to(np.asarray(random_ms, dtype=float), f.shape)
-    nu = np.broadcast_to(np.asarray(deterministic_amplitude, dtype=float), f.shape)
-    if np.any(f <= 0) or np.any(ms < 0) or np.any(nu < 0):
-        raise ValueError("frequency_hz must be > 0, random_ms and deterministic_amplitude >= 0")
+    f, ms, nu = _line_inputs(frequency_hz, random_ms, deterministic_amplitude)
     if statistic not in ("mean", "of_mean"):
         raise ValueError(f"statistic must be 'mean' or 'of_mean', got {statistic!r}")
     w = _CM3 * np.asarray(sperling_weighting(f, direction)) / f

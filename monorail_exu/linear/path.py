@@ -37,12 +37,18 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from monorail_exu.analysis.sperling_expectation import sperling_expectation
+from monorail_exu.analysis.sperling import near_lines
+from monorail_exu.analysis.sperling_expectation import sperling_expectation, sperling_expected_share
 from monorail_exu.config.case import Case
 from monorail_exu.inputs.fra_spectra import fra_psd
 from monorail_exu.inputs.wheels import resolve_harmonics, tyre_group
 from monorail_exu.linear.system import LinearSystem
-from monorail_exu.simulation.metrics import STUDY_CHANNELS, oor_frequency_hz
+from monorail_exu.simulation.metrics import (
+    LINE_SHARE_HALF_WIDTH_HZ,
+    STUDY_CHANNELS,
+    oor_frequency_hz,
+    oor_line_frequencies_hz,
+)
 
 __all__ = [
     "LinearResponse",
@@ -368,7 +374,7 @@ def _study_channels(case: Case) -> list[str]:
     return [ch for ch in STUDY_CHANNELS if ch.rpartition("_")[0] in sensors]
 
 
-def linear_run_metrics(case: Case, speed_kmh: float) -> dict:
+def linear_run_metrics(case: Case, speed_kmh: float, line_share: bool = False) -> dict:
     """The metrics of :func:`monorail_exu.simulation.metrics.flat_metrics` from the linear model.
 
     Parameters
@@ -378,12 +384,14 @@ def linear_run_metrics(case: Case, speed_kmh: float) -> dict:
         ``run.sample_rate_hz`` sets the Sperling band's upper limit (min(40, fs / 2)).
     speed_kmh : float
         Running speed, km/h.
+    line_share : bool
+        Also return ``<ch>.sperling_line_share`` of every car-body vertical channel.
 
     Returns
     -------
     dict
-        Exactly the keys of ``flat_metrics``: ``rolling_circumference_m`` (m),
-        ``oor_frequency_hz`` (v / C, Hz), and per channel of
+        Exactly the keys of ``flat_metrics`` (with ``line_share`` followed by the shares):
+        ``rolling_circumference_m`` (m), ``oor_frequency_hz`` (v / C, Hz), and per channel of
         :data:`~monorail_exu.simulation.metrics.STUDY_CHANNELS` the vehicle has:
 
         * ``<ch>.rms``: ``sqrt(integral of S over 0.5-40 Hz + sum of a^2/2 of the lines
@@ -395,6 +403,15 @@ def linear_run_metrics(case: Case, speed_kmh: float) -> dict:
           segments, lines f_k = k / T in 0.5-40 Hz (see :func:`~.sperling_expectation`;
           random part per line from the expected periodogram, the deterministic lines
           through the Dirichlet kernel).
+        * ``<ch>.sperling_line_share`` (``line_share``; car-body ``_z`` channels): the
+          expected share ``E[S_near] / E[S]`` of the Sperling sum in the lines within
+          0.3 Hz of ``n v / C``, n = 1, 2, 3
+          (:func:`~monorail_exu.analysis.sperling_expectation.sperling_expected_share`),
+          what the time domain's pooled share estimates.
+
+        The running-safety indicators of the time domain (tyre load ratios, load
+        transfer, side-tyre force ranges, time without load) are not computed here: they
+        are extremes and percentiles of nonlinear (unilateral) contact forces.
 
     Notes
     -----
@@ -407,10 +424,10 @@ def linear_run_metrics(case: Case, speed_kmh: float) -> dict:
     """
     channels = _study_channels(case)
     system = LinearSystem(case, speed_kmh, channels)
-    return _metrics(case, system)
+    return _metrics(case, system, line_share)
 
 
-def _metrics(case: Case, system: LinearSystem) -> dict:
+def _metrics(case: Case, system: LinearSystem, line_share: bool = False) -> dict:
     v = system.speed
     fs = float(case.run.sample_rate_hz)
     circumference = system.rolling_circumference_m()
@@ -442,6 +459,11 @@ def _metrics(case: Case, system: LinearSystem) -> dict:
         if name.startswith("carbody_"):
             direction = "vertical" if name.endswith("_z") else "lateral"
             row[f"{name}.sperling"] = sperling_expectation(f_k, ms_k[c], nu_k[c], direction)
+    if line_share:
+        near = near_lines(f_k, oor_line_frequencies_hz(system.speed_kmh, circumference), LINE_SHARE_HALF_WIDTH_HZ)
+        for c, name in enumerate(system.channels):
+            if name.startswith("carbody_") and name.endswith("_z"):
+                row[f"{name}.sperling_line_share"] = sperling_expected_share(f_k, ms_k[c], nu_k[c], near)
     return row
 
 

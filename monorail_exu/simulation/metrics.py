@@ -5,11 +5,16 @@ import numpy as np
 
 from monorail_exu.analysis.comfort import en12299_mean_comfort, iso2631_weighted_rms
 from monorail_exu.analysis.spectra import amplitude_spectrum, dominant_peak
-from monorail_exu.analysis.sperling import sperling_grade, sperling_index
+from monorail_exu.analysis.sperling import sperling_grade, sperling_index, sperling_line_share
 from monorail_exu.response import Response
 
 #: Band in which the dominant frequency of a channel is sought, Hz.
 DOMINANT_BAND_HZ = (0.5, 40.0)
+
+#: Orders n of the out-of-round lines n v / C counted by ``sperling_line_share``.
+LINE_SHARE_ORDERS = (1, 2, 3)
+#: Half width of the band around each out-of-round line counted by ``sperling_line_share``, Hz.
+LINE_SHARE_HALF_WIDTH_HZ = 0.3
 
 
 def channel_metrics(acc: np.ndarray, fs: float, channel: str) -> dict:
@@ -85,3 +90,29 @@ def flat_metrics(response: Response, rolling_circumference_m: float) -> dict:
             row[f"{name}.sperling"] = float(sperling_index(x, fs, direction=direction, segment_s=5.0,
                                                            fmax=min(40.0, fs / 2)))
     return row
+
+
+def oor_line_frequencies_hz(speed_kmh: float, rolling_circumference_m: float) -> list[float]:
+    """The out-of-round lines ``n v / C`` of :data:`LINE_SHARE_ORDERS`, Hz."""
+    return [oor_frequency_hz(speed_kmh, rolling_circumference_m, n) for n in LINE_SHARE_ORDERS]
+
+
+def line_share_by_channel(response: Response, rolling_circumference_m: float) -> dict:
+    """``sperling_line_share`` of every car-body vertical channel of a run.
+
+    The share of the GB 5599 spectral Sperling sum (5 s segments, the estimator of the
+    ``sperling`` metric) within :data:`LINE_SHARE_HALF_WIDTH_HZ` of the out-of-round
+    lines ``n v / C`` (n in :data:`LINE_SHARE_ORDERS`, C the mean rolling circumference);
+    see :func:`monorail_exu.analysis.sperling.sperling_line_share`.
+
+    Returns
+    -------
+    dict
+        ``carbody_<place>_z`` -> share in [0, 1].
+    """
+    fs = response.sample_rate_hz
+    lines = oor_line_frequencies_hz(response.speed_kmh, rolling_circumference_m)
+    return {name: sperling_line_share(x, fs, lines, LINE_SHARE_HALF_WIDTH_HZ, direction="vertical",
+                                      segment_s=5.0, fmax=min(40.0, fs / 2))
+            for name, x in sorted(response.channels.items())
+            if name.startswith("carbody_") and name.endswith("_z")}

@@ -12,13 +12,14 @@ from pathlib import Path
 import numpy as np
 from tqdm.auto import tqdm
 
+from monorail_exu.analysis.running_safety import running_safety_metrics
 from monorail_exu.config.case import Case
 from monorail_exu.files.measurement import write_measurement
 from monorail_exu.files.results import check_target, staged_folder, write_json, write_yaml
 from monorail_exu.model.from_case import model_for_case
 from monorail_exu.model.solver import SolverSettings, solve, to_response
 from monorail_exu.response import Response
-from monorail_exu.simulation.metrics import run_metrics
+from monorail_exu.simulation.metrics import line_share_by_channel, run_metrics
 
 log = logging.getLogger(__name__)
 
@@ -52,6 +53,10 @@ class RunResult:
         Wall time of the time integration alone, s.
     simulated_s : float
         Simulated time including run-in, s.
+    safety : dict
+        Running-safety indicators of
+        :func:`monorail_exu.analysis.running_safety.running_safety_metrics` over the record
+        (empty when the tyre forces were not recorded).
     """
 
     response: Response
@@ -60,6 +65,7 @@ class RunResult:
     rolling_circumference_m: float
     solver_wall_s: float
     simulated_s: float
+    safety: dict = field(default_factory=dict)
 
     @property
     def real_time_factor(self) -> float:
@@ -128,7 +134,8 @@ def simulate_run(case: Case, speed_kmh: float, progress=None) -> RunResult:
                 "start_position_m": case.track.start_position_m + speed * run.run_in_s}
     response = to_response(solution, speed_kmh, run.sample_rate_hz, run.run_in_s, run.duration_s, name, metadata)
     forces, liftoff = _forces_at_output(model, solution, run.sample_rate_hz, run.run_in_s, run.duration_s)
-    result = RunResult(response, forces, liftoff, circumference, solution.wall_s, n_steps * settings.step_s)
+    safety = _running_safety(model, solution, run.run_in_s, run.duration_s)
+    result = RunResult(response, forces, liftoff, circumference, solution.wall_s, n_steps * settings.step_s, safety)
     _warn_tyres_off_beam(case, result)
     return result
 
@@ -144,6 +151,24 @@ def _warn_tyres_off_beam(case: Case, result: RunResult) -> None:
                 "the results do not describe a vehicle rolling on its beam (check track.scale and the inputs)",
                 case.source, result.response.speed_kmh, len(off), n_tyres, 100 * LIFTOFF_WARNING_SHARE, worst,
                 100 * share[worst])
+
+
+def _running_safety(model, solution, t_start, duration) -> dict:
+    """Running-safety indicators from the tyre forces of every solver step.
+
+    The forces of the whole simulated time (run-in, record, tail) are put on a uniform
+    grid at the mean step and filtered; the indicators cover the record only.
+    """
+    if solution.normal_force is None:
+        return {}
+    n = min(len(solution.time), len(solution.normal_force))
+    t_sim, nf = solution.time[:n], solution.normal_force[:n]
+    h = float(np.median(np.diff(t_sim)))
+    t = t_sim[0] + h * np.arange(int(round((t_sim[-1] - t_sim[0]) / h)) + 1)
+    q = np.column_stack([np.interp(t, t_sim, nf[:, i]) for i in range(nf.shape[1])])
+    record = (t >= t_start - 1e-9) & (t < t_start + duration - 1e-9)
+    static = np.array([spec.preload for spec in model.tyres.tyres])
+    return running_safety_metrics(q, 1.0 / h, model.tyres.names, static, record)
 
 
 def _forces_at_output(model, solution, fs, t_start, duration):
@@ -174,8 +199,11 @@ def case_metrics(case: Case, runs: list[RunResult]) -> dict:
     """The content of ``metrics.json``.
 
     Per run: ``tyre_liftoff_s`` (s) and ``tyre_liftoff_share`` (share of the record, 0..1)
-    of every tyre that lifted off, and ``tyres_off_beam_warning``: true when a tyre was off
-    the beam for more than :data:`LIFTOFF_WARNING_SHARE` of the record.
+    of every tyre that lifted off, ``tyres_off_beam_warning``: true when a tyre was off
+    the beam for more than :data:`LIFTOFF_WARNING_SHARE` of the record, and ``safety``:
+    the running-safety indicators of :attr:`RunResult.safety` plus ``sperling_line_share``
+    per car-body vertical channel
+    (:func:`monorail_exu.simulation.metrics.line_share_by_channel`).
     """
     out = {"case": case.name, "runs": {}}
     for r in runs:
@@ -187,6 +215,8 @@ def case_metrics(case: Case, runs: list[RunResult]) -> dict:
                  "tyre_liftoff_share": {k: round(v, 4) for k, v in r.liftoff_share.items()},
                  "tyres_off_beam_warning": bool(r.tyres_off_beam)}
         entry.update(run_metrics(r.response))
+        entry["safety"] = {**r.safety,
+                           "sperling_line_share": line_share_by_channel(r.response, r.rolling_circumference_m)}
         out["runs"][r.name] = entry
     return out
 
