@@ -1,4 +1,5 @@
-"""Analysis layer: spectra, Sperling index (GB 5599), comfort (EN 12299, ISO 2631-1), plots.
+"""Analysis layer: spectra, Sperling index (GB 5599), comfort (EN 12299, ISO 2631-1),
+running-safety indicators from tyre forces, plots.
 
 Functions take plain arrays (acceleration in m/s^2, sampling rate ``fs`` in Hz), compute
 and return arrays or numbers; plotting is separate (:mod:`.plots`).
@@ -16,6 +17,7 @@ from monorail_exu.analysis.comfort import (
 )
 from monorail_exu.analysis.lines import line_amplitude
 from monorail_exu.analysis.plots import plot_amplitude_spectrum, plot_psd, plot_sperling_weighting, plot_stft
+from monorail_exu.analysis.running_safety import lowpass_forces, running_safety_metrics
 from monorail_exu.analysis.spectra import (
     Spectrum,
     amplitude_spectrum,
@@ -30,12 +32,15 @@ from monorail_exu.analysis.sperling import (
     sperling_filter_magnitude,
     sperling_grade,
     sperling_index,
+    sperling_line_share,
     sperling_weight_function,
     sperling_weighting,
 )
 
 __all__ = [
     "line_amplitude",
+    "lowpass_forces",
+    "running_safety_metrics",
     "Spectrum",
     "WEIGHTINGS",
     "amplitude_spectrum",
@@ -53,6 +58,7 @@ __all__ = [
     "sperling_filter_magnitude",
     "sperling_grade",
     "sperling_index",
+    "sperling_line_share",
     "sperling_weight_function",
     "sperling_weighting",
     "stft",

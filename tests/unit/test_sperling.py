@@ -201,3 +201,21 @@ def test_plot_sperling_weighting(quantity):
     assert "Hz" in ax.get_xlabel()
     with pytest.raises(ValueError, match="quantity"):
         plot_sperling_weighting(quantity="G")
+
+
+def test_line_share_of_two_tones_is_the_closed_form():
+    """Tones on spectral lines (0.2 Hz spacing of 5 s segments): 5.0 Hz near the line
+    5.1 Hz, 12.4 Hz away from every line; share = W_on^10 / (W_on^10 + W_off^10)."""
+    from monorail_exu.analysis.sperling import sperling_line_share
+
+    t = np.arange(int(10.0 * FS)) / FS
+    acc = 0.3 * np.cos(2 * np.pi * 5.0 * t) + 0.5 * np.cos(2 * np.pi * 12.4 * t)
+    w_on, w_off = closed_form(0.3, 5.0) ** 10, closed_form(0.5, 12.4) ** 10
+    share = sperling_line_share(acc, FS, [5.1, 10.2, 15.3])
+    assert share == pytest.approx(w_on / (w_on + w_off), rel=1e-9)
+    assert 0.05 < share < 0.95
+    # W of both tones is the index of the record (the terms are what sperling_index sums)
+    assert sperling_index(acc, FS) == pytest.approx((w_on + w_off) ** 0.1, rel=1e-9)
+    assert sperling_line_share(acc, FS, [5.1, 12.2]) == pytest.approx(1.0, rel=1e-12)
+    assert sperling_line_share(acc, FS, [5.1 + 0.31]) == pytest.approx(0.0, abs=1e-20)
+    assert sperling_line_share(acc, FS, []) == 0.0

@@ -26,3 +26,19 @@ def test_bad_line_statistics_are_refused():
         sperling_expectation([0.0, 1.0], [1.0, 1.0])
     with pytest.raises(ValueError, match="statistic must be"):
         sperling_expectation([1.0], [1.0], statistic="median")
+
+
+def test_expected_share_of_lines():
+    from monorail_exu.analysis.sperling_expectation import sperling_expected_share
+
+    f = np.array([2.0, 5.0, 12.0])
+    near = np.array([False, True, False])
+    # deterministic lines: nu^3 F(f) / f per line
+    nu = np.array([0.2, 0.3, 0.5])
+    terms = nu ** 3 * np.array([0.325 * 4 / 2, 0.325 * 25 / 5, 400 / 144 / 12])
+    assert sperling_expected_share(f, 0.0, nu, near) == pytest.approx(terms[1] / terms.sum(), rel=1e-12)
+    # random lines: E[A^3] = Gamma(5/2) ms^1.5, the Gamma factor cancels
+    ms = np.array([0.04, 0.09, 0.25])
+    terms = ms ** 1.5 * np.array([0.325 * 4 / 2, 0.325 * 25 / 5, 400 / 144 / 12])
+    assert sperling_expected_share(f, ms, 0.0, near) == pytest.approx(terms[1] / terms.sum(), rel=1e-12)
+    assert sperling_expected_share(f, 0.0, 0.0, near) == 0.0
