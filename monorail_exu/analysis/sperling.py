@@ -297,6 +297,9 @@ def sperling_line_share(acc, fs, line_frequencies_hz, half_width_hz=0.3, directi
     _direction(direction)
     _window(window, 2)
     half_width_hz = _positive(half_width_hz, "half_width_hz")
+    fmin, fmax = _positive(fmin, "fmin"), _positive(fmax, "fmax")
+    if fmin >= fmax:
+        raise ValueError(f"fmin ({fmin} Hz) must be below fmax ({fmax} Hz)")
     if fmax > fs / 2:
         raise ValueError(f"fmax={fmax} Hz exceeds the Nyquist frequency {fs / 2} Hz")
     near = total = 0.0
