@@ -76,4 +76,7 @@ def _cell(value, float_format: str) -> str:
         return ""
     if isinstance(value, float):
         return float_format % value
-    return str(value)
+    text = str(value)
+    if any(ch in text for ch in ',"\n'):   # RFC 4180 quoting
+        return '"' + text.replace('"', '""') + '"'
+    return text

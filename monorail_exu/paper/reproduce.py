@@ -34,6 +34,16 @@ from monorail_exu.paper.figures import (
     fig14_plot,
     spectra_panels,
 )
+from monorail_exu.paper.conclusions import conclusions_table, verdict_inputs
+from monorail_exu.paper.picket_fence import segment_table
+from monorail_exu.paper.reading_figures import fig10_readings_plot, fig12_readings_plot, fig14_readings_plot
+from monorail_exu.paper.reading_sweeps import (
+    fig10_readings,
+    fig12_readings,
+    fig14_readings,
+    sensitivity_table,
+    variant_sweeps,
+)
 from monorail_exu.paper.readme import collect_facts, paper_readme
 from monorail_exu.paper.settings import FIELD_TEST_SEED, SPEEDS_KMH, Reproduction, Settings, base_case, without_oor
 from monorail_exu.paper.sweeps import fig10_sweep, fig14_sweep
@@ -100,6 +110,15 @@ def reproduce(out: str | Path = "results/paper", quick: bool = False, workers: i
     rep.facts["liftoff_mm"] = {v: round(liftoff_eccentricity_mm(case, v), 2) for v in SPEEDS_KMH}
     log.info("parameter scalings (%s)", settings.sweep_mode)
     rep.tables["fig14_scaling"] = fig14_sweep(settings)
+    log.info("every reading of the runout (%s)", settings.sweep_mode)
+    rep.tables["fig10_readings"] = fig10_readings(settings)
+    rep.tables["fig12_readings"] = fig12_readings(settings)
+    rep.tables["fig14_readings"] = fig14_readings(settings, rep.tables["fig14_scaling"])
+    rep.tables["sperling_segments"] = segment_table(rep.field_test, rep.oor, settings.duration_s)
+    log.info("modelling variants (%s)", settings.sweep_mode)
+    rep.variants = variant_sweeps(settings)
+    rep.tables["sensitivity"] = sensitivity_table(rep.tables["fig12_readings"], rep.variants)
+    rep.tables["conclusions"] = conclusions_table(verdict_inputs(rep))
     collect_facts(rep, case)
     log.info("figures, tables and the diagnosis of the synthetic field test")
 
@@ -121,6 +140,9 @@ def reproduce(out: str | Path = "results/paper", quick: bool = False, workers: i
         _save(fig12_plot(rep.tables["fig12_sperling"]), tmp / "fig12.png")
         _save(fig13_plot(params, case, 60.0), tmp / "fig13.png")
         _save(fig14_plot(rep.tables["fig14_scaling"]), tmp / "fig14.png")
+        _save(fig10_readings_plot(rep.tables["fig10_readings"]), tmp / "fig10_readings.png")
+        _save(fig12_readings_plot(rep.tables["fig12_readings"]), tmp / "fig12_readings.png")
+        _save(fig14_readings_plot(rep.tables["fig14_readings"]), tmp / "fig14_readings.png")
         for name, rows in rep.tables.items():
             _write_csv(tmp / f"{name}.csv", rows)
         write_measurement(tmp / "field_test", [rep.field_test[v] for v in SPEEDS_KMH], vehicle="chongqing-l2",

@@ -5,28 +5,36 @@ import numpy as np
 
 from monorail_exu.config.case import Case
 
+STUDY = "the study's 2-DOF model"
+ADDITION = "this project's addition to the study's 2-DOF model"
+
 
 def two_dof_parameters(case: Case, speed_kmh: float) -> list[dict]:
-    """Table 5: the study's vertical 2-DOF model (one bogie and its half car body)."""
+    """Table 5: the study's vertical 2-DOF model (one bogie and its half car body).
+
+    Every row names its ``source``: the study's model has the first six; the side tyres'
+    vertical slip damping ``c_g`` is this project's addition to it (the guide and
+    stabilizing tyres' C_alpha / v, which the full model has).
+    """
     v = case.vehicle
     speed = speed_kmh / 3.6
     c_g = (v.guide_tyre.per_bogie * v.guide_tyre.cornering_stiffness
            + v.stabilizing_tyre.per_bogie * v.stabilizing_tyre.cornering_stiffness) / speed
     return [
         {"symbol": "m_c", "parameter": "car body mass per bogie",
-         "value": v.car_body.mass / v.bogie.count, "unit": "kg"},
-        {"symbol": "m_b", "parameter": "bogie frame mass", "value": v.bogie.mass, "unit": "kg"},
+         "value": v.car_body.mass / v.bogie.count, "unit": "kg", "source": STUDY},
+        {"symbol": "m_b", "parameter": "bogie frame mass", "value": v.bogie.mass, "unit": "kg", "source": STUDY},
         {"symbol": "k_s", "parameter": "air-spring vertical stiffness, 2 springs",
-         "value": 2 * v.air_spring.vertical_stiffness, "unit": "N/m"},
+         "value": 2 * v.air_spring.vertical_stiffness, "unit": "N/m", "source": STUDY},
         {"symbol": "c_s", "parameter": "air-spring vertical damping, 2 springs",
-         "value": 2 * v.air_spring.vertical_damping, "unit": "N s/m"},
+         "value": 2 * v.air_spring.vertical_damping, "unit": "N s/m", "source": STUDY},
         {"symbol": "k_t", "parameter": "driving-tyre radial stiffness, 4 tyres",
-         "value": 4 * v.driving_tyre.vertical_stiffness, "unit": "N/m"},
+         "value": 4 * v.driving_tyre.vertical_stiffness, "unit": "N/m", "source": STUDY},
         {"symbol": "c_t", "parameter": "driving-tyre radial damping, 4 tyres",
-         "value": 4 * v.driving_tyre.vertical_damping, "unit": "N s/m"},
+         "value": 4 * v.driving_tyre.vertical_damping, "unit": "N s/m", "source": STUDY},
         {"symbol": "c_g",
          "parameter": f"guide/stabilizing tyre vertical slip damping 6 C_alpha/v at {speed_kmh:g} km/h",
-         "value": round(c_g, 1), "unit": "N s/m"},
+         "value": round(c_g, 1), "unit": "N s/m", "source": ADDITION},
     ]
 
 
@@ -49,7 +57,7 @@ def two_dof_response(params: list[dict], frequency_hz: np.ndarray):
 
 
 def two_dof_frequencies(params: list[dict]) -> tuple[float, float]:
-    """Undamped natural frequencies of equations (9)-(10), Hz."""
+    """Undamped natural frequencies of equations (9)-(10), Hz (c_s, c_t, c_g set to zero)."""
     p = {r["symbol"]: r["value"] for r in params}
     a, b, c = p["m_c"] * p["m_b"], -(p["m_c"] * (p["k_s"] + p["k_t"]) + p["m_b"] * p["k_s"]), p["k_s"] * p["k_t"]
     w2 = np.sort(np.roots([a, b, c]).real)

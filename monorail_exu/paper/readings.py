@@ -1,0 +1,87 @@
+"""The readings of the study's runout and the modelling choices the reproduction is
+repeated under.
+
+A *reading* says how the 6 mm runout of the study's method 1 is phased over the eight
+driving tyres: ``in_phase`` (every tyre phase 0: the model's default and the worst
+case), ``random`` (each tyre's phase drawn uniformly, one draw per ``wheels.seed``; the
+reproduction reports the mean and spread over :data:`RANDOM_SEEDS`). A *modelling
+variant* changes one modelling choice of the vehicle (see :data:`MODEL_VARIANTS`).
+Adding a reading or a variant is one entry in its tuple.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+#: Seeds of the ``random`` reading (mean and spread over them).
+RANDOM_SEEDS = tuple(range(1, 9))
+#: Speeds of the modelling-choice sensitivity table, km/h.
+SENSITIVITY_SPEEDS_KMH = (40.0, 50.0, 60.0, 70.0)
+
+
+@dataclass(frozen=True)
+class Reading:
+    """One reading of the runout's phase over the driving tyres.
+
+    Attributes
+    ----------
+    name : str
+        Column value ``reading`` in the CSV files.
+    defect : dict
+        Keys of ``wheels.out_of_round[]`` besides ``tyres`` and ``amplitude_mm``.
+    seeds : tuple of int
+        ``wheels.seed`` values; more than one: mean and spread over them.
+    description : str
+    """
+
+    name: str
+    defect: dict
+    seeds: tuple[int, ...] = (0,)
+    description: str = ""
+
+    def changes(self, amplitude_mm: float, seed: int) -> dict:
+        """Dotted case changes of this reading at one eccentricity (mm) and seed."""
+        defect = {"tyres": "all", "order": 1, "amplitude_mm": float(amplitude_mm), **self.defect}
+        return {"wheels.out_of_round": [defect], "wheels.seed": int(seed)}
+
+
+READINGS = (
+    Reading("in_phase", {"phase": "in_phase"},
+            description="the same runout phase on all eight driving tyres (the model's default)"),
+    Reading("random", {"phase": "random"}, RANDOM_SEEDS,
+            description=f"each driving tyre's phase drawn uniformly in [0, 2 pi), {len(RANDOM_SEEDS)} seeds"),
+)
+
+
+@dataclass(frozen=True)
+class ModelVariant:
+    """One modelling choice changed from the reference vehicle.
+
+    Attributes
+    ----------
+    name : str
+        Short name (``reading`` column of ``conclusions.csv`` is ``<reading>+<name>``).
+    changes : dict
+        Dotted case keys (vehicle keys under ``overrides.``).
+    description : str
+    """
+
+    name: str
+    changes: dict = field(default_factory=dict)
+    description: str = ""
+
+
+MODEL_VARIANTS = (
+    ModelVariant("reservoir", {"overrides.air_spring.model": "reservoir"},
+                 "air spring with a surge reservoir (air_spring.model: reservoir, default reservoir parameters)"),
+)
+#: The readings the modelling variants are evaluated under (deterministic readings:
+#: a variant's verdicts would otherwise cost a seed sweep each).
+VARIANT_READINGS = ("in_phase",)
+
+
+def reading(name: str) -> Reading:
+    """The reading called ``name``."""
+    for r in READINGS:
+        if r.name == name:
+            return r
+    raise KeyError(name)
