@@ -77,7 +77,26 @@ class WheelDefect(Strict):
     tyres: str | list[str] = Field("all", description="all, bogie_front, bogie_rear, axle_<bogie>_<1|2>, or tyre names")
     order: Annotated[int, Field(ge=1)] = Field(1, description="harmonic order n (1 eccentricity, >= 2 polygon)")
     amplitude_mm: NonNegative = Field(description="radius deviation amplitude e_n, mm")
-    phase: Literal["in_phase", "random"] | float = Field("in_phase", description="angular phase at start, rad, or in_phase / random")
+    phase: Literal["in_phase", "random", "track_fixed"] | float = Field(
+        "in_phase", description="angular phase at start, rad, or in_phase / random / track_fixed "
+                                "(one irregularity fixed to the beam: tyre i at 2 pi n x_i / C_i + phase_offset)")
+    phase_offset: float | None = Field(None, description="phase added to every tyre's track-fixed phase, rad "
+                                                         "(only with phase: track_fixed; default 0)")
+
+    @field_validator("phase", mode="wrap")
+    @classmethod
+    def _phase_is_a_number_or_a_known_name(cls, value, handler):
+        try:
+            return handler(value)
+        except ValueError:
+            raise ValueError("expected a number (rad) or one of in_phase, random, track_fixed") from None
+
+    @field_validator("phase_offset")
+    @classmethod
+    def _offset_only_with_track_fixed(cls, value, info):
+        if value is not None and info.data.get("phase") != "track_fixed":
+            raise ValueError("only used with phase: track_fixed")
+        return value
 
 
 class WheelsSection(Strict):

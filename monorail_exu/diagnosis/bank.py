@@ -21,7 +21,6 @@ from monorail_exu.diagnosis.lines import span_basis
 from monorail_exu.diagnosis.records import Record
 from monorail_exu.diagnosis.spectra import KERNEL_HALF_WIDTH_HZ, WelchGrid, line_kernel, quadrature, smear_matrix
 from monorail_exu.diagnosis.transient import transient_psd
-from monorail_exu.inputs.wheels import resolve_harmonics
 from monorail_exu.linear.path import track_response_psd
 from monorail_exu.linear.system import LinearSystem
 
@@ -214,7 +213,7 @@ class ModelBank:
             system = self.system(changes, record.speed_kmh)
             out = np.zeros((len(record.channels), record.grid.band_hz.size))
             lines: dict = {}
-            for h in resolve_harmonics(case.wheels, system.driving_names()):
+            for h in system.harmonics():
                 f = h.order * record.speed / system.rolling_circumference[h.tyre]
                 u = lines.setdefault(round(f, 9), np.zeros(len(system.tyre_names), dtype=complex))
                 u[system.driving[h.tyre]] += h.amplitude * np.exp(1j * h.phase)

@@ -6,6 +6,11 @@ z_i = e cos(2 pi n s / C_i + phi) with s the distance travelled and C_i the tyre
 rolling circumference; method 2 (``radius_deviation``) varies the tyre radius,
 R(theta) = R0 + e cos(n theta + phi), with theta the wheel's rotation angle. phi is
 the tyre's angular phase at the start in both.
+
+``phase: track_fixed`` reads method 1 literally: one irregularity fixed to the beam,
+z(x) = e cos(2 pi n x / C + phi0), that tyre i at longitudinal position x_i in the car
+meets at x = s + x_i, i.e. phi_i = 2 pi n x_i / C_i + phi0 (phi0 = ``phase_offset``).
+Method 2 gives the wheel the same initial angle, so both describe one pattern.
 """
 from __future__ import annotations
 
@@ -47,16 +52,52 @@ def tyre_group(group: str, names: list[str]) -> list[int]:
     raise ValueError(f"unknown tyre group '{group}'")
 
 
-def resolve_harmonics(wheels: WheelsSection, names: list[str]) -> list[Harmonic]:
+def track_fixed_phase(order: int, position: float, circumference: float, offset: float = 0.0) -> float:
+    """Phase of a tyre under an irregularity fixed to the beam, rad.
+
+    Parameters
+    ----------
+    order : int
+        Harmonic order n.
+    position : float
+        The tyre's longitudinal contact position in the car x_i, m (front positive).
+    circumference : float
+        Its rolling circumference C_i, m.
+    offset : float
+        ``phase_offset`` phi0, rad.
+
+    Returns
+    -------
+    float
+        ``2 pi n x_i / C_i + phi0``: z(s + x_i) of z(x) = e cos(2 pi n x / C + phi0), so
+        every tyre sees the leading tyre's input delayed by (x_lead - x_i) / v.
+    """
+    return float(2 * np.pi * order * position / circumference + offset)
+
+
+def resolve_harmonics(wheels: WheelsSection, names: list[str], positions=None,
+                      circumferences=None) -> list[Harmonic]:
     """Per-tyre harmonics of a case's ``wheels`` section.
 
     ``phase: in_phase`` gives every selected tyre phase 0 (the worst case: all tyres
     of a bogie push together), ``random`` draws each tyre's phase uniformly in
-    [0, 2 pi) from ``wheels.seed``, a number is used for every selected tyre.
+    [0, 2 pi) from ``wheels.seed``, ``track_fixed`` gives tyre i the phase
+    :func:`track_fixed_phase`, a number is used for every selected tyre.
+
+    Parameters
+    ----------
+    wheels : WheelsSection
+    names : list of str
+        Driving tyre names, in spin-index order.
+    positions, circumferences : array_like, optional
+        Longitudinal contact position x_i (m) and rolling circumference C_i (m) of each
+        driving tyre, same order; needed only by ``track_fixed``.
     """
     rng = np.random.default_rng(wheels.seed)
     out: list[Harmonic] = []
     for d in wheels.out_of_round:
+        if d.phase == "track_fixed" and (positions is None or circumferences is None):
+            raise ValueError("phase: track_fixed needs the driving tyres' positions and rolling circumferences")
         groups = [d.tyres] if isinstance(d.tyres, str) else d.tyres
         selected = sorted({i for g in groups for i in tyre_group(g, names)})
         for i in selected:
@@ -64,6 +105,9 @@ def resolve_harmonics(wheels: WheelsSection, names: list[str]) -> list[Harmonic]
                 phase = 0.0
             elif d.phase == "random":
                 phase = float(rng.uniform(0.0, 2 * np.pi))
+            elif d.phase == "track_fixed":
+                phase = track_fixed_phase(d.order, float(positions[i]), float(circumferences[i]),
+                                          d.phase_offset or 0.0)
             else:
                 phase = float(d.phase)
             out.append(Harmonic(i, d.order, d.amplitude_mm * 1e-3, phase))

@@ -40,7 +40,7 @@ import numpy as np
 from monorail_exu.analysis.sperling_expectation import sperling_expectation
 from monorail_exu.config.case import Case
 from monorail_exu.inputs.fra_spectra import fra_psd
-from monorail_exu.inputs.wheels import resolve_harmonics, tyre_group
+from monorail_exu.inputs.wheels import tyre_group
 from monorail_exu.linear.system import LinearSystem
 from monorail_exu.simulation.metrics import STUDY_CHANNELS, oor_frequency_hz
 
@@ -176,17 +176,17 @@ def _deterministic_lines(case: Case, system: LinearSystem) -> list[_Line]:
     """Wheel out-of-round harmonics and shaker sines as lines (same frequency: one line).
 
     Out-of-round (either method): under driving tyre j ``u_j = e cos(2 pi n v t / C_j +
-    phi)`` (distance travelled, not the tyre's track position), i.e. the complex input
-    ``e exp(i phi)`` at ``f = n v / C_j``. Method 2 (``radius_deviation``) is, linearly,
-    the same input (the model adds the radius deviation to the surface input), so both
-    use the surface-input matrices. Shaker: ``A sin(2 pi f t)`` under every driving
-    tyre, the complex input ``-i A``.
+    phi_j)``, i.e. the complex input ``e exp(i phi_j)`` at ``f = n v / C_j``; phi_j is the
+    tyre's phase from :func:`~monorail_exu.inputs.wheels.resolve_harmonics` (for
+    ``track_fixed`` it carries the tyre's track position, 2 pi n x_j / C_j). Method 2
+    (``radius_deviation``) is, linearly, the same input (the model adds the radius
+    deviation to the surface input), so both use the surface-input matrices. Shaker:
+    ``A sin(2 pi f t)`` under every driving tyre, the complex input ``-i A``.
     """
     n_t = len(system.tyre_names)
     v = system.speed
-    names = [system.tyre_names[i] for i in system.driving]
     raw = []
-    for h in resolve_harmonics(case.wheels, names):
+    for h in system.harmonics():
         w = np.zeros(n_t, dtype=complex)
         w[int(system.driving[h.tyre])] = h.amplitude * np.exp(1j * h.phase)
         raw.append(_Line(float(h.order * v / system.rolling_circumference[h.tyre]), w))

@@ -18,8 +18,9 @@ import logging
 import numpy as np
 
 from monorail_exu.config.case import Case
+from monorail_exu.inputs.wheels import Harmonic
 from monorail_exu.linear.modes import first_order_eig
-from monorail_exu.model.from_case import model_for_case
+from monorail_exu.model.from_case import case_harmonics, model_for_case
 from monorail_exu.model.linearize import channel_matrix, input_matrices, linearize
 
 log = logging.getLogger(__name__)
@@ -135,6 +136,10 @@ class LinearSystem:
     def rolling_circumference_m(self) -> float:
         """Mean of 2 pi times the driving tyres' loaded radius, m (as ``simulate_run``)."""
         return float(np.mean(self.rolling_circumference))
+
+    def harmonics(self) -> list[Harmonic]:
+        """The case's wheel out-of-round per driving tyre (``Harmonic.tyre`` indexes ``driving``)."""
+        return case_harmonics(self.case)
 
     def driving_names(self) -> list[str]:
         """Names of the driving tyres, in spin order."""

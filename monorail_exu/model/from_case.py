@@ -14,7 +14,7 @@ from monorail_exu.inputs.beam import beam_features
 from monorail_exu.inputs.excitation import tabulate_inputs
 from monorail_exu.inputs.profile_csv import read_profile_csv
 from monorail_exu.inputs.track_surfaces import build_track_surfaces
-from monorail_exu.inputs.wheels import resolve_harmonics
+from monorail_exu.inputs.wheels import Harmonic, resolve_harmonics
 from monorail_exu.model.builder import Model, build_model
 from monorail_exu.model.layout import tyre_layout
 
@@ -35,6 +35,19 @@ def case_tyres(case: Case):
         if offset:
             t.radius += offset * 1e-3
     return tyres
+
+
+def case_harmonics(case: Case, tyres=None) -> list[Harmonic]:
+    """The case's wheel out-of-round per driving tyre (:func:`resolve_harmonics`).
+
+    ``tyres`` (default: :func:`case_tyres`) gives each driving tyre's longitudinal
+    position and rolling circumference, which ``phase: track_fixed`` needs.
+    """
+    tyres = case_tyres(case) if tyres is None else tyres
+    driving = [t for t in tyres if t.kind == "driving"]
+    return resolve_harmonics(case.wheels, [t.name for t in driving],
+                             positions=[t.contact[0] for t in driving],
+                             circumferences=[2 * np.pi * t.rolling_radius for t in driving])
 
 
 def track_surfaces_for(case: Case, speed: float, total_s: float):
@@ -94,7 +107,7 @@ def model_for_case(case: Case, speed_kmh: float, duration_s: float | None = None
         inputs = tabulate_inputs(tyres, speed, time, step)
         return build_model(case.vehicle, speed_kmh, inputs, record_forces=False, tyre_specs=tyres)
     time = np.arange(int(round(duration_s / step)) + 1) * step
-    harmonics = resolve_harmonics(case.wheels, [t.name for t in tyres if t.kind == "driving"])
+    harmonics = case_harmonics(case, tyres)
     method1 = case.wheels.method == "equivalent_irregularity"
     shaker = case.track.shaker
     ramp_s = ramp_duration(case)

@@ -160,9 +160,10 @@ def layout(effect: str, p: dict, names: list[str], seed: int) -> tuple[list[dict
 def truth(case: Case, p: dict, details: dict, driving: list[str]) -> dict:
     """What a diagnosis should report: the in-phase equivalent averaged over the
     affected bogies (of the case as simulated), and the bogie."""
-    from monorail_exu.inputs.wheels import in_phase_equivalent, resolve_harmonics
+    from monorail_exu.inputs.wheels import in_phase_equivalent
+    from monorail_exu.model.from_case import case_harmonics
 
-    harmonics = resolve_harmonics(case.wheels, driving)
+    harmonics = case_harmonics(case)
     eq = in_phase_equivalent(harmonics, driving, details["order"])
     bogies = ["front", "rear"] if p["bogie"] == "both" else [p["bogie"]]
     bogies = [b for b in bogies if any(n.startswith(f"driving_{b}_") for n in driving)]
