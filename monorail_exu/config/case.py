@@ -94,7 +94,7 @@ class WheelDefect(Strict):
     @field_validator("phase_offset")
     @classmethod
     def _offset_only_with_track_fixed(cls, value, info):
-        if value is not None and info.data.get("phase") != "track_fixed":
+        if value is not None and info.data.get("phase", "track_fixed") != "track_fixed":   # absent: phase refused
             raise ValueError("only used with phase: track_fixed")
         return value
 

@@ -102,3 +102,16 @@ def test_unknown_phase_is_refused_naming_the_key(tmp_path):
     assert msg.endswith("case.yaml: wheels.out_of_round[0].phase: expected a number (rad) or one of "
                         "in_phase, random, track_fixed (got 'track_fix')")
     assert "\n" not in msg
+
+
+def test_command_line_refuses_an_offset_without_track_fixed_exit_2(tmp_path, capsys):
+    from monorail_exu.cli.main import main
+
+    out = tmp_path / "out"
+    code = main(["run", str(CASES / "chongqing_oor.yaml"), "--out", str(out), "--set",
+                 "wheels.out_of_round=[{amplitude_mm: 6, phase: in_phase, phase_offset: 1.0}]"])
+    err = capsys.readouterr().err.strip().splitlines()
+    assert code == 2
+    assert err == [f"error: {CASES / 'chongqing_oor.yaml'}: wheels.out_of_round[0].phase_offset: "
+                   "only used with phase: track_fixed (got 1.0)"]
+    assert not out.exists()
