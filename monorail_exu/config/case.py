@@ -113,19 +113,22 @@ class WheelsSection(Strict):
     seed: int = Field(0, ge=0, description="seed of random phases")
     out_of_round: list[WheelDefect] = Field(default_factory=list)
     radius_offset_mm: dict[str, float] = Field(default_factory=dict,
-                                               description="driving tyre name -> change of its radius, mm (negative: worn)")
+                                               description="driving tyre name -> change of its radius, mm "
+                                                           "(negative: worn)")
 
 
 class RunSection(Strict):
     speeds_kmh: Annotated[list[Positive], Field(min_length=1)] = Field(description="constant running speeds, km/h")
-    duration_s: Annotated[float, Field(ge=10.0)] = Field(30.0, description="recorded length per speed, s (at least 10 s, the shortest valid measured run)")
+    duration_s: Annotated[float, Field(ge=10.0)] = Field(
+        30.0, description="recorded length per speed, s (at least 10 s, the shortest valid measured run)")
     sample_rate_hz: Annotated[float, Field(ge=100)] = Field(200.0, description="output sampling rate, Hz")
     run_in_s: NonNegative = Field(6.0, description="simulated before recording starts, s")
 
 
 class SolverSection(Strict):
     step_s: Positive = Field(0.002, description="time step of generalized-alpha, s")
-    spectral_radius: Annotated[float, Field(ge=0.0, le=1.0)] = Field(0.9, description="rho_infinity of generalized-alpha")
+    spectral_radius: Annotated[float, Field(ge=0.0, le=1.0)] = Field(
+        0.9, description="rho_infinity of generalized-alpha")
     newton: Literal["modified", "full"] = "modified"
 
 
@@ -199,7 +202,8 @@ class Case:
         lo, hi = self.vehicle.speed_range_kmh
         for i, v in enumerate(self.run.speeds_kmh):
             if not lo <= v <= hi:
-                problems.append(f"{src}: run.speeds_kmh[{i}]: {v:g} km/h is outside the vehicle's range {lo:g}-{hi:g} km/h")
+                problems.append(f"{src}: run.speeds_kmh[{i}]: {v:g} km/h is outside the vehicle's range "
+                                f"{lo:g}-{hi:g} km/h")
         if self.solver.step_s > 1.0 / self.run.sample_rate_hz:
             problems.append(f"{src}: solver.step_s: {self.solver.step_s:g} s is longer than the sample period "
                             f"{1.0 / self.run.sample_rate_hz:g} s of run.sample_rate_hz")
