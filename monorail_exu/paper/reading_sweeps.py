@@ -13,7 +13,7 @@ from monorail_exu.paper.settings import ECCENTRICITIES_MM, SCALED_KEYS, SCALINGS
 READING_SCALED_KEYS = SCALED_KEYS + ("air_spring.vertical_damping",)
 #: Eccentricities of Fig. 10 under the other readings in the time domain, mm.
 READING_ECCENTRICITIES_MM = (0.0, 2.0, 4.0, 6.0, 8.0, 10.0)
-#: Fig. 14's factors in the time domain for a reading with several seeds (cost).
+#: Fig. 14's factors for a reading with several seeds (cost: one sweep per seed).
 SEEDED_SCALINGS = (0.2, 0.6, 1.0, 1.4, 2.0)
 #: The factor the verdicts compare with the nominal (doubling).
 VERDICT_FACTOR = 2.0
@@ -112,7 +112,7 @@ def fig12_readings(settings: Settings, changes: dict | None = None, readings=REA
 
 
 def _scalings(settings: Settings, rd: Reading) -> tuple[float, ...]:
-    return SEEDED_SCALINGS if settings.sweep_mode == "time" and len(rd.seeds) > 1 else SCALINGS
+    return SEEDED_SCALINGS if len(rd.seeds) > 1 else SCALINGS
 
 
 def fig14_readings(settings: Settings, in_phase_rows: list[dict]) -> list[dict]:

@@ -3,10 +3,11 @@ repeated under.
 
 A *reading* says how the 6 mm runout of the study's method 1 is phased over the eight
 driving tyres: ``in_phase`` (every tyre phase 0: the model's default and the worst
-case), ``random`` (each tyre's phase drawn uniformly, one draw per ``wheels.seed``; the
-reproduction reports the mean and spread over :data:`RANDOM_SEEDS`). A *modelling
-variant* changes one modelling choice of the vehicle (see :data:`MODEL_VARIANTS`).
-Adding a reading or a variant is one entry in its tuple.
+case), ``track_fixed`` (one irregularity fixed to the beam: the study's method 1 read
+literally, each tyre at the phase of its own track position), ``random`` (each tyre's
+phase drawn uniformly, one draw per ``wheels.seed``; the reproduction reports the mean
+and spread over :data:`RANDOM_SEEDS`). A *modelling variant* changes one modelling choice
+of the vehicle (see :data:`MODEL_VARIANTS`). Adding a reading or a variant is one entry in its tuple.
 """
 from __future__ import annotations
 
@@ -47,6 +48,9 @@ class Reading:
 READINGS = (
     Reading("in_phase", {"phase": "in_phase"},
             description="the same runout phase on all eight driving tyres (the model's default)"),
+    Reading("track_fixed", {"phase": "track_fixed"},
+            description="one irregularity fixed to the beam, each driving tyre at its own track position "
+                        "(the study's method 1 read literally)"),
     Reading("random", {"phase": "random"}, RANDOM_SEEDS,
             description=f"each driving tyre's phase drawn uniformly in [0, 2 pi), {len(RANDOM_SEEDS)} seeds"),
 )
@@ -76,7 +80,7 @@ MODEL_VARIANTS = (
 )
 #: The readings the modelling variants are evaluated under (deterministic readings:
 #: a variant's verdicts would otherwise cost a seed sweep each).
-VARIANT_READINGS = ("in_phase",)
+VARIANT_READINGS = ("in_phase", "track_fixed")
 
 
 def reading(name: str) -> Reading:

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from monorail_exu.analysis.lines import line_amplitude
 from monorail_exu.config.case import Case
+from monorail_exu.paper.readme_readings import reading_facts, readings_sections
 from monorail_exu.paper.settings import FIELD_TEST_SEED, NOISE_DENSITY, SCALED_KEYS, SPEEDS_KMH, Reproduction
 from monorail_exu.paper.two_dof import two_dof_frequencies
 from monorail_exu.simulation.metrics import oor_frequency_hz
@@ -47,6 +48,7 @@ def collect_facts(rep: Reproduction, case: Case) -> None:
                    if r["parameter"] == key and r["speed_kmh"] == v}
             s14[key][v] = {"at_0.2": round(rel[0.2], 3), "at_2.0": round(rel[2.0], 3)}
     facts["fig14"] = s14
+    facts["readings"] = reading_facts(rep, case)
 
 
 def _verdict_scaling(facts: dict, key: str) -> str:
@@ -61,18 +63,6 @@ def _verdict_scaling(facts: dict, key: str) -> str:
             trend = f"doubling it changes the amplitude by {a2 - 1:+.0%}"
         parts.append(f"{v:g} km/h: {trend} (at 20 %: {a02:.0%})")
     return "; ".join(parts)
-
-
-def _conclusion(facts: dict, key: str) -> str:
-    """Does this model reduce the line when the parameter grows? From Fig. 14's data."""
-    at2 = [d["at_2.0"] for d in facts["fig14"][key].values()]
-    if all(a < 0.9 for a in at2):
-        return "doubling it reduces the line at every speed"
-    if all(a > 1.1 for a in at2):
-        return "doubling it *raises* the line at every speed"
-    if all(0.9 <= a <= 1.1 for a in at2):
-        return "it changes the line by less than 10 % at every speed"
-    return "its effect depends on the speed"
 
 
 def paper_readme(rep: Reproduction) -> str:
@@ -90,6 +80,9 @@ def paper_readme(rep: Reproduction) -> str:
         f"Written by `monorail-exu reproduce{' --quick' if rep.settings.quick else ''}` ({f['mode']} mode: "
         f"{rep.settings.duration_s:g} s records after {rep.settings.run_in_s:g} s run-in; sweeps by {sweep}).",
         "",
+        *readings_sections(rep),
+        "## Every figure and table beside the study",
+        "",
         "**About the measured data.** The study's field data is not public. Every figure or table that",
         "the study draws from measurements is drawn here from a *synthetic field test*: this project's",
         f"own model of the 6 mm out-of-round case, over another track seed ({FIELD_TEST_SEED}), with white",
@@ -106,7 +99,8 @@ def paper_readme(rep: Reproduction) -> str:
         "one alignment for all guide surfaces (signed along each surface's outward normal) |",
         f"| Table 2 `table2_sperling.csv` | vertical W above the limit, lateral fine | synthetic field test: vertical "
         f"{min(f['field_test_vertical_sperling'].values()):.2f}–{max(f['field_test_vertical_sperling'].values()):.2f}, "
-        f"lateral at most {f['field_test_lateral_sperling_max']:.2f} (GB 5599 grades in the table) |",
+        f"lateral at most {f['field_test_lateral_sperling_max']:.2f} (GB 5599 grades in the table; 5 s segments, "
+        "see the picket-fence bias above and `sperling_segments.csv` for 20 s segments) |",
         "| Fig. 4 `fig04.png` | measured spectrum has a peak near 6 Hz that the simulation lacks | the synthetic "
         "test shows the line near 5.6 Hz; the round-wheel simulation has none |",
         "| Fig. 5 `fig05.png` | F(f)/f is largest at 5.9 Hz | maximum at 5.9 Hz (vertical) |",
@@ -117,7 +111,8 @@ def paper_readme(rep: Reproduction) -> str:
         f"yes; on the bogie it is {min(f['bogie_over_carbody_at_line'].values()):.1f}–"
         f"{max(f['bogie_over_carbody_at_line'].values()):.1f} times the car body's: "
         "the path runs through the driving tyres |",
-        f"| Table 3 `table3_wavelength.csv` | wavelength 2.96–3.02 m, rolling circumference 2.97 m | "
+        f"| Table 3 `table3_wavelength.csv` (a self-consistency check of the synthetic field test) | "
+        "wavelength 2.96–3.02 m, rolling circumference 2.97 m | "
         f"{f['wavelength_range_m'][0]:.3f}–{f['wavelength_range_m'][1]:.3f} m "
         f"against C = {f['rolling_circumference_m']:.4f} m |",
         "| pier span | the span is much longer than 3 m | the 22 m span would give "
@@ -127,19 +122,27 @@ def paper_readme(rep: Reproduction) -> str:
         "| Fig. 10 `fig10.png`, `fig10_eccentricity.csv` | amplitude grows with eccentricity, the speed trend stays | "
         "linear growth; dotted lines mark where the driving tyres start to lift off: "
         + ", ".join(f"{v:g} km/h: {e:.1f} mm" for v, e in lift.items()) + " (linear estimate) |",
-        "| Fig. 11, Table 4 `fig11.png`, `table4_frequency.csv` | simulated and measured dominant frequencies agree | "
+        "| Fig. 11, Table 4 `fig11.png`, `table4_frequency.csv` (a self-consistency check of the synthetic field "
+        "test: the same model on another track seed) | simulated and measured dominant frequencies agree | "
         + "; ".join(f"{r['speed_kmh']:g} km/h: {r['measured_frequency_hz']:.2f} / {r['simulated_frequency_hz']:.2f} Hz"
                     for r in t4)
         + " (measured / simulated) |",
-        "| Fig. 12 `fig12.png` | out-of-round raises W, especially at low speed | W rises by "
+        "| Fig. 12 `fig12.png` (5 s segments: see the picket-fence bias above) | out-of-round raises W, "
+        "especially at low speed | W rises by "
         + ", ".join(f"{inc[v]:+.2f} at {v:g} km/h" for v in inc)
         + f"; the largest rise is at {largest:g} km/h "
         + ("(the lowest speed: agrees)" if largest == lowest else "(not at the lowest speed: see below)") + " |",
         "| Fig. 13, Table 5 `fig13.png`, `table5_parameters.csv` | 2-DOF vertical model, equations (9)–(10) | "
-        f"2-DOF: {f['two_dof_hz'][0]:.2f} and {f['two_dof_hz'][1]:.2f} Hz; full model: car-body bounce "
-        f"{f['carbody_bounce_hz']:.2f} Hz, bogie bounce {f['bogie_bounce_hz']:.2f} Hz |",
+        f"2-DOF: {f['two_dof_hz'][0]:.2f} and {f['two_dof_hz'][1]:.2f} Hz (undamped); full model: car-body bounce "
+        f"{f['carbody_bounce_hz']:.2f} Hz, bogie bounce {f['bogie_bounce_hz']:.2f} Hz (undamped, |λ|/2π). "
+        "Table 5's row c_g (the guide and stabilizing tyres' vertical slip damping) is this project's addition "
+        "to the study's 2-DOF model (`source` column) |",
         "| Fig. 14 `fig14.png`, `fig14_scaling.csv` | stiffer air springs and a heavier car body reduce the vibration; "
-        "bogie mass does not matter | see below |",
+        "bogie mass does not matter | see below; the four factors under every reading in `fig14_readings.png`, "
+        "`fig14_readings.csv` |",
+        "| Figs. 10, 12 under every reading `fig10_readings.png`, `fig10_readings.csv`, `fig12_readings.png`, "
+        "`fig12_readings.csv` | — | the runout phased `in_phase`, `track_fixed`, `random` (mean, std, min, max "
+        "over the seeds) |",
         "| the whole argument | the abnormal vibration is wheel out-of-round (a research project by hand) | "
         "`monorail-exu diagnose field_test` from the data alone (`diagnosis/report.md`): "
         f"**{f['diagnosis']['effect']}** "
@@ -151,7 +154,7 @@ def paper_readme(rep: Reproduction) -> str:
         "",
         "6 mm is large for this vehicle. The out-of-round frequency v/C is "
         + ", ".join(f"{x:.2f} Hz at {v:g} km/h" for v, x in f["oor_frequency_hz"].items())
-        + f"; the bogie bounce mode is at {f['bogie_bounce_hz']:.2f} Hz, so near 60 km/h the excitation",
+        + f"; the bogie bounce mode is at {f['bogie_bounce_hz']:.2f} Hz (undamped), so near 60 km/h the excitation",
         "meets the bogie's resonance and the car-body line is strongest there. The tyres keep contact at 6 mm",
         "(their dynamic load swings by about half of the static 41.7 kN at 60 km/h); the linear estimate of",
         "the eccentricity at which they start to lift off is "
@@ -166,21 +169,15 @@ def paper_readme(rep: Reproduction) -> str:
         f"- bogie mass: {_verdict_scaling(f, 'bogie.mass')}.",
         f"- air-spring vertical stiffness: {_verdict_scaling(f, 'air_spring.vertical_stiffness')}.",
         "",
-        "In short, against the study's conclusion (a heavier car body and stiffer air springs help, the",
-        "bogie mass does not matter):",
-        "",
-        f"- car-body mass: {_conclusion(f, 'car_body.mass')}"
-        + (" — agrees." if _conclusion(f, 'car_body.mass').startswith("doubling it reduces") else " — disagrees."),
-        f"- air-spring vertical stiffness: {_conclusion(f, 'air_spring.vertical_stiffness')}"
-        + (" — agrees." if _conclusion(f, 'air_spring.vertical_stiffness').startswith("doubling it reduces")
-           else " — disagrees."),
-        f"- bogie mass: {_conclusion(f, 'bogie.mass')}"
-        + (" — agrees." if _conclusion(f, 'bogie.mass').startswith("it changes") else " — disagrees."),
+        "The verdicts on the study's conclusions, under every reading, are in the first section above"
+        " (`conclusions.csv`).",
         "",
         "Why, from the modes. The line is a displacement imposed under the driving tyres at v/C. The bogie",
         "follows it through the stiff tyres (5.6 MN/m per bogie) and resonates in bounce near",
-        f"{f['bogie_bounce_hz']:.2f} Hz, so near 60 km/h (v/C = {f['oor_frequency_hz'][60.0]:.2f} Hz) its motion is",
-        f"largest. The car body, on its {f['carbody_bounce_hz']:.2f} Hz suspension, is far above its own resonance:",
+        f"{f['bogie_bounce_hz']:.2f} Hz (undamped), so near 60 km/h (v/C = {f['oor_frequency_hz'][60.0]:.2f} Hz)"
+        " its motion is",
+        f"largest. The car body, on its {f['carbody_bounce_hz']:.2f} Hz (undamped) suspension, is far above its"
+        " own resonance:",
         "it feels the force the air springs pass on, (k_s + i w c_s) times the bogie's motion, divided by",
         "its mass. A heavier car body has more inertia for the same force, so its acceleration falls about",
         "in proportion (and the heavier car rolls on a slightly smaller circumference, which moves v/C up a",

@@ -20,6 +20,7 @@ from monorail_exu.analysis.sperling import sperling_index
 from monorail_exu.files.measurement import write_measurement
 from monorail_exu.files.results import staged_folder, write_json
 from monorail_exu.files.tables import write_columns, write_rows
+from monorail_exu.paper.conclusions import conclusions_table, verdict_inputs
 from monorail_exu.paper.field_test import synthetic_field_test
 from monorail_exu.paper.figures import (
     fig02_irregularity,
@@ -34,7 +35,6 @@ from monorail_exu.paper.figures import (
     fig14_plot,
     spectra_panels,
 )
-from monorail_exu.paper.conclusions import conclusions_table, verdict_inputs
 from monorail_exu.paper.picket_fence import segment_table
 from monorail_exu.paper.reading_figures import fig10_readings_plot, fig12_readings_plot, fig14_readings_plot
 from monorail_exu.paper.reading_sweeps import (

@@ -1,0 +1,159 @@
+"""The leading sections of ``results/paper/README.md``: the study's conclusions under every
+reading of the runout (from ``conclusions.csv``), why, from the modes, which reading
+reproduces which statement, the modelling-choice sensitivity and the picket-fence bias."""
+from __future__ import annotations
+
+import math
+
+from monorail_exu.config.case import Case
+from monorail_exu.paper.readings import MODEL_VARIANTS, READINGS, VARIANT_READINGS
+from monorail_exu.paper.settings import SPEEDS_KMH, Reproduction
+from monorail_exu.paper.verdicts import AGREES, CONCLUSIONS
+
+MODE_LABELS = ("carbody_bounce", "carbody_pitch", "bogie_front_bounce", "bogie_front_pitch")
+
+
+def reading_facts(rep: Reproduction, case: Case) -> dict:
+    """Numbers the reading sections quote: the modes (undamped and damped), the axle phase of
+    the track-fixed reading, the air spring's omega c_s / k_s at the line, the lines per reading."""
+    from monorail_exu.linear.modes import case_modes
+
+    modes = {m.label: m for m in case_modes(case, 60.0)}
+    out = {"modes": {}}
+    for label in MODE_LABELS:
+        m = modes[label]
+        out["modes"][label] = {"undamped_hz": round(m.frequency_hz, 3), "damping_ratio": round(m.damping_ratio, 3),
+                               "damped_hz": round(m.frequency_hz * math.sqrt(max(0.0, 1 - m.damping_ratio ** 2)), 3)}
+    c = rep.facts["rolling_circumference_m"]
+    b = case.vehicle.driving_tyre.wheelbase
+    out["axle_phase_deg"] = round(math.degrees(2 * math.pi * b / c) % 360, 1)
+    out["axle_bounce_share"] = round(abs(math.cos(math.pi * b / c)), 3)
+    s = case.vehicle.air_spring
+    out["damping_over_stiffness"] = {v: round(2 * math.pi * rep.facts["oor_frequency_hz"][v]
+                                              * s.vertical_damping / s.vertical_stiffness, 2) for v in SPEEDS_KMH}
+    out["line"] = {rd.name: {r["speed_kmh"]: round(r["carbody_front_z_amplitude_mean"], 3)
+                             for r in rep.tables["fig12_readings"] if r["reading"] == rd.name} for rd in READINGS}
+    out["rise_peak"] = {rd.name: max((r for r in rep.tables["fig12_readings"] if r["reading"] == rd.name),
+                                     key=lambda r: r["sperling_rise_mean"])["speed_kmh"] for rd in READINGS}
+    out["verdicts"] = {f'{r["conclusion"][:3]} {r["reading"]}': r["verdict"] for r in rep.tables["conclusions"]}
+    return out
+
+
+def _pivot(rows: list[dict]) -> list[str]:
+    names = [rd.name for rd in READINGS]
+    lines = ["| conclusion of the study | " + " | ".join(f"`{n}`" for n in names) + " | modelling variants that "
+             "change the verdict |", "|---" * (len(names) + 2) + "|"]
+    for text in CONCLUSIONS.values():
+        sel = {r["reading"]: r["verdict"] for r in rows if r["conclusion"] == text}
+        changed = [f"`{k}`: {v}" for k, v in sel.items() if k not in names]
+        lines.append(f"| {text} | " + " | ".join(f"**{sel[n]}**" if sel[n] == AGREES else sel[n] for n in names)
+                     + f" | {'; '.join(changed) or '—'} |")
+    return lines
+
+
+def _who_reproduces(rows: list[dict]) -> list[str]:
+    out = []
+    for text in CONCLUSIONS.values():
+        agree = [r["reading"] for r in rows if r["conclusion"] == text and r["verdict"] == AGREES]
+        who = ", ".join(f"`{a}`" for a in agree) if agree else "no reading or variant"
+        out.append(f"- {text}: {who} reproduce{'s' if len(agree) <= 1 else ''} it.")
+    return out
+
+
+def _modes_text(f: dict, rep: Reproduction) -> list[str]:
+    m = f["modes"]
+    oor = rep.facts["oor_frequency_hz"]
+    line = f["line"]
+
+    def mode(label):
+        return (f"{m[label]['undamped_hz']:.2f} Hz undamped ({m[label]['damped_hz']:.2f} Hz damped, "
+                f"damping ratio {m[label]['damping_ratio']:.2f})")
+
+    def peak(name):
+        return max(line[name], key=lambda v: line[name][v])
+
+    def verdict(k, name):
+        return f["verdicts"][f"({k}) {name}"]
+
+    def amps(name):
+        return "line in m/s²: " + ", ".join(f"{a:.2f} at {v:g}" for v, a in line[name].items()) + " km/h"
+
+    lines = [
+        "Mode frequencies below are given both ways: *undamped* |λ|/2π of the damped model's eigenvalue",
+        "and *damped* Im(λ)/2π = f √(1 − ζ²). Car-body bounce " + mode("carbody_bounce") + ", pitch "
+        + mode("carbody_pitch") + "; front bogie bounce " + mode("bogie_front_bounce") + ", pitch "
+        + mode("bogie_front_pitch") + ". The line v/C is at "
+        + ", ".join(f"{x:.2f} Hz at {v:g} km/h" for v, x in oor.items()) + ".",
+        "",
+        f"- `in_phase`: the four driving tyres of a bogie push together, so the line drives the bogie's bounce; "
+        f"v/C comes closest to the bogie bounce near 60 km/h, and the car-body line is largest at "
+        f"{peak('in_phase'):g} km/h ({amps('in_phase')}), the W rise at {f['rise_peak']['in_phase']:g} km/h "
+        f"(1: {verdict(1, 'in_phase')}). "
+        "The bogie mass moves that resonance across the speeds' v/C, so its effect depends on the speed "
+        f"(4: {verdict(4, 'in_phase')}). The car body is far above its own bounce mode and feels the air-spring "
+        "force (k_s + iω c_s) times the bogie's motion: a stiffer air spring passes on more "
+        f"(3: {verdict(3, 'in_phase')}), a heavier car body has more inertia for it (2: {verdict(2, 'in_phase')}). "
+        "At the line ω c_s / k_s is " + ", ".join(f"{x:.2f} at {v:g}" for v, x in f["damping_over_stiffness"].items())
+        + " km/h: the damping force is as large as the spring force or larger, so doubling c_s moves the line about "
+        f"as much as doubling k_s (6: {verdict(6, 'in_phase')}).",
+        f"- `track_fixed`: each tyre sees one irregularity fixed to the beam at its own track position; the two "
+        f"axles of a bogie are {f['axle_phase_deg']:.1f}° apart (wheelbase over C), so the bogie pitches instead "
+        f"of bouncing (the bounce share |cos(π b / C)| is {f['axle_bounce_share']:.3f}). Pitch about the bogie "
+        "centre passes hardly any vertical force into the air springs; what reaches the car body is largest at "
+        f"{peak('track_fixed'):g} km/h ({amps('track_fixed')}), the W rise at "
+        f"{f['rise_peak']['track_fixed']:g} km/h (1: {verdict(1, 'track_fixed')}); "
+        f"the air-spring stiffness and damping act on a much smaller bounce (3: {verdict(3, 'track_fixed')}, "
+        f"6: {verdict(6, 'track_fixed')}).",
+        f"- `random`: each tyre's phase drawn at random; the bogie's bounce input is the mean of four unit phasors, "
+        f"on average between the two cases above ({amps('random')}, mean over the seeds), with a wide spread "
+        "over the seeds (`fig12_readings.csv`); its largest mean line is at "
+        f"{peak('random'):g} km/h (1: {verdict(1, 'random')}).",
+    ]
+    return lines
+
+
+def readings_sections(rep: Reproduction) -> list[str]:
+    """Markdown lines of the leading sections."""
+    rows = rep.tables["conclusions"]
+    f = rep.facts["readings"]
+    variants = ", ".join(f"`{v.name}` ({v.description})" for v in MODEL_VARIANTS)
+    lines = [
+        "## The study's conclusions under every reading (`conclusions.csv`)",
+        "",
+        "The study does not say how the runout is phased over the eight driving tyres. Each verdict below is",
+        "computed from this run by a rule in `monorail_exu/paper/verdicts.py` (its docstring says exactly what",
+        "is compared); the evidence column of `conclusions.csv` gives the numbers. Readings:",
+        "",
+    ]
+    lines += [f"- `{rd.name}`: {rd.description}." for rd in READINGS]
+    lines += [
+        f"- modelling variants, under {', '.join(f'`{r}`' for r in VARIANT_READINGS)}: {variants}; a",
+        "  `<reading>+<variant>` row appears only where the variant changes that reading's verdict.",
+        "",
+    ]
+    lines += _pivot(rows)
+    lines += ["", "| conclusion | reading | verdict | evidence |", "|---|---|---|---|"]
+    lines += [f"| {r['conclusion']} | `{r['reading']}` | {r['verdict']} | {r['evidence']} |" for r in rows]
+    lines += ["", "Which reading reproduces which statement of the study:", ""] + _who_reproduces(rows)
+    lines += ["", "### Why, from the modes", ""] + _modes_text(f, rep)
+    lines += ["", "### Modelling choices (`sensitivity.csv`)", "",
+              "Car-body floor line amplitude at v/C and vertical W (front floor) with one modelling choice changed, "
+              "beside the reference model of the same reading:", "",
+              "| reading | variant | speed | line [m/s²] | reference | change | W | reference W |",
+              "|---|---|---|---|---|---|---|---|"]
+    lines += [f"| `{r['reading']}` | {r['variant']} | {r['speed_kmh']:g} km/h | {r['carbody_front_z_amplitude']:.3f} | "
+              f"{r['reference_amplitude']:.3f} | {r['amplitude_change_pct']:+.0f} % | {r['sperling_with_oor']:.2f} | "
+              f"{r['reference_sperling']:.2f} |" for r in rep.tables["sensitivity"]]
+    seg = rep.tables["sperling_segments"]
+    long_s = seg[0]["long_segment_s"]
+    lines += ["", "### The picket-fence bias of GB 5599 (`sperling_segments.csv`)", "",
+              "GB 5599's spectral W sums the DFT lines of each rectangular segment. A line that falls between two",
+              "of them spreads over several and loses W (up to about 6 % at half a bin for a pure line; the",
+              "bias column is computed with the index itself on a pure sinusoid at v/C). The 5 s bins (0.2 Hz)",
+              "hold the 60 km/h line almost exactly and cut the others by 4–5 %, which favours 60 km/h in Table 2",
+              f"and Fig. 12. W from {long_s:g} s segments beside it:", "",
+              f"| speed | source | W, 5 s | bias at v/C, 5 s | W, {long_s:g} s | bias at v/C, {long_s:g} s |",
+              "|---|---|---|---|---|---|"]
+    lines += [f"| {r['speed_kmh']:g} km/h | {r['source']} | {r['sperling_5s']:.2f} | {r['line_bias_5s_pct']:+.1f} % | "
+              f"{r['sperling_long']:.2f} | {r['line_bias_long_pct']:+.1f} % |" for r in seg]
+    return lines + [""]
