@@ -53,6 +53,9 @@ class WeightingParameters:
 
 
 #: EN 12299 (Wb, Wd, Wc, Wp) and ISO 2631-1 Table A.2 (Wk) parameters.
+#: Wb is EN 12299's variant (Q2 = 0.63, Q3 = Q4 = 0.8, K = 0.4), not ISO 2631-4's (ISO 8041;
+#: Q = 0.55, 0.9, 0.95, K = 1.024 (f5/f6)^2 in this notation): EN's |Wb| is 7.6 % below ISO's
+#: at 4 Hz (at most 7.8 % below over the out-of-round band 3.5-7 Hz) and 13 % above at 16 Hz.
 #: Wk: ISO writes the step section in monic form (s^2 + w5 s/Q3 + w5^2)/(s^2 + w6 s/Q4 + w6^2),
 #: i.e. K = (f5/f6)^2 here; this reproduces the ISO 2631-1 Table 3 factors (0.482 at 1 Hz,
 #: 1.036 at 8 Hz). With K = 1 the weighting would be twice too large.
@@ -110,7 +113,10 @@ def weighting_analog(name):
     ----------
     name : {"Wb", "Wd", "Wc", "Wp", "Wk"}
         EN 12299 (Wb vertical, Wd horizontal, Wc seat back, Wp roll velocity) or
-        ISO 2631-1 (Wk vertical).
+        ISO 2631-1 (Wk vertical). Wb is EN 12299's variant; ISO 2631-4's Wb (Q2 = 0.55,
+        Q3 = 0.9, Q4 = 0.95, same corner frequencies and high-frequency gain 1.024) is
+        7.6 % larger at 4 Hz (up to 8.5 % at 4.3 Hz) and 11.8 % smaller at 16 Hz, so
+        EN 12299 indices of a 4-7 Hz line are up to about 8 % lower than with ISO's Wb.
 
     Returns
     -------

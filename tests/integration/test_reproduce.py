@@ -9,9 +9,11 @@ from monorail_exu.files.measurement import read_measurement
 from monorail_exu.paper.settings import OOR_CASE
 from tests.conftest import CASES
 
-FIGURES = [f"fig{n:02d}.png" for n in (2, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14)]
+FIGURES = [f"fig{n:02d}.png" for n in (2, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14)] + [
+    f"fig{n}_readings.png" for n in (10, 12, 14)]
 TABLES = ["table2_sperling.csv", "table3_wavelength.csv", "table4_frequency.csv", "table5_parameters.csv",
-          "fig10_eccentricity.csv", "fig14_scaling.csv", "fig02_irregularity.csv"]
+          "fig10_eccentricity.csv", "fig14_scaling.csv", "fig02_irregularity.csv", "fig10_readings.csv",
+          "fig12_readings.csv", "fig14_readings.csv", "sensitivity.csv", "sperling_segments.csv", "conclusions.csv"]
 
 
 def test_reproduction_case_is_the_main_case_file():
@@ -63,3 +65,35 @@ def test_synthetic_field_test_is_diagnosed_as_six_mm_out_of_round(paper):
     assert d["verdict"]["parameters"]["eccentricity_mm"] == pytest.approx(6.0, rel=0.35)
     assert d["verdict"]["parameters"]["bogie"] == "both"
     assert d["shrinkage"]["ratio"] <= 0.5
+
+
+def test_conclusions_under_every_reading(paper):
+    """conclusions.csv: the four columns, conclusions (1)-(6) under each reading, valid verdicts,
+    variant rows only where they change their reading's verdict; the README leads with it."""
+    from monorail_exu.paper.readings import READINGS
+
+    table = rows(paper / "conclusions.csv")
+    assert list(table[0]) == ["conclusion", "reading", "verdict", "evidence"]
+    assert {r["verdict"] for r in table} <= {"agrees", "disagrees", "partly"}
+    names = [rd.name for rd in READINGS]
+    assert {"in_phase", "track_fixed", "random"} <= set(names)
+    conclusions = sorted({r["conclusion"] for r in table})
+    assert [c[:3] for c in conclusions] == [f"({k})" for k in range(1, 7)]
+    verdict = {(r["conclusion"], r["reading"]): r["verdict"] for r in table}
+    for c in conclusions:
+        assert all((c, n) in verdict for n in names), c
+    for (c, label), v in verdict.items():
+        if label not in names:
+            assert v != verdict[(c, label.partition("+")[0])], (c, label)
+    assert all(any(ch.isdigit() for ch in r["evidence"]) for r in table)
+    readme = (paper / "README.md").read_text()
+    first_section = readme.split("\n## ")[1]
+    assert first_section.startswith("The study's conclusions under every reading")
+
+
+def test_random_reading_spread_over_eight_seeds(paper):
+    f12 = [r for r in rows(paper / "fig12_readings.csv") if r["reading"] == "random"]
+    assert len(f12) == 4 and all(int(r["n_seeds"]) >= 8 for r in f12)
+    assert all(float(r["sperling_with_oor_std"]) > 0 for r in f12)
+    f14 = {r["parameter"] for r in rows(paper / "fig14_readings.csv")}
+    assert "air_spring.vertical_damping" in f14 and len(f14) == 4

@@ -117,3 +117,12 @@ def test_check_file_target(tmp_path):
         check_file_target(blocker, force=False)
     check_file_target(blocker, force=True)
     check_file_target(tmp_path / "new" / "truth.yaml", force=False)
+
+
+def test_rows_with_commas_and_quotes_are_quoted(tmp_path):
+    import csv
+
+    record = {"text": 'k_s, 2 springs', "q": 'the "line"', "n": 1}
+    p = write_rows(tmp_path / "q.csv", [record])
+    with open(p, newline="") as fh:
+        assert list(csv.DictReader(fh)) == [{"text": "k_s, 2 springs", "q": 'the "line"', "n": "1"}]
