@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from monorail_exu.analysis.lines import line_amplitude
 from monorail_exu.config.case import Case
+from monorail_exu.paper.reading_sweeps import task_count
 from monorail_exu.paper.readme_readings import reading_facts, readings_sections
 from monorail_exu.paper.settings import FIELD_TEST_SEED, NOISE_DENSITY, SCALED_KEYS, SPEEDS_KMH, Reproduction
 from monorail_exu.paper.two_dof import two_dof_frequencies
@@ -49,6 +50,7 @@ def collect_facts(rep: Reproduction, case: Case) -> None:
             s14[key][v] = {"at_0.2": round(rel[0.2], 3), "at_2.0": round(rel[2.0], 3)}
     facts["fig14"] = s14
     facts["readings"] = reading_facts(rep, case)
+    facts["reading_tasks"] = task_count(rep.settings)
 
 
 def _verdict_scaling(facts: dict, key: str) -> str:
