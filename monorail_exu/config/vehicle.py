@@ -108,6 +108,9 @@ class RubberTyre(Strict):
     radius: Positive
     cornering_stiffness: NonNegative
     friction: tuple[Positive, Positive]
+    relaxation_length: NonNegative = Field(
+        0.0, description="Relaxation length sigma of the slip forces, m: first order (sigma / v) dF/dt + F = F_steady "
+                         "on the slip (lateral and, for a driving tyre, longitudinal); 0: no lag")
 
     _check_friction = field_validator("friction")(classmethod(lambda cls, v: _friction(v)))
 
@@ -122,6 +125,9 @@ class DrivingTyre(RubberTyre):
     vertical_damping: NonNegative
     spin_inertia: Positive
     slip_stiffness: NonNegative
+    effective_radius_gain: NonNegative = Field(
+        1.0, description="dR_e/d(delta), dimensionless: how the effective rolling radius follows the dynamic "
+                         "deflection, R_e = R(theta) - delta0 - gain (delta - delta0); 1: the hub-to-contact distance")
 
 
 class SideTyre(RubberTyre):

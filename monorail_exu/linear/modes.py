@@ -55,10 +55,16 @@ def first_order_eig(linear: LinearModel) -> tuple[np.ndarray, np.ndarray, np.nda
         Eigenvalues, 1/s.
     V : ndarray of complex, shape (2n, 2n)
         Right eigenvectors (columns); rows ``:n`` displacement, ``n:`` velocity.
-    Minv : ndarray, shape (n, n)
-        ``M^-1``.
+    Minv : ndarray, shape (n, n) or None
+        ``M^-1``; None when the model has massless coordinates (the tyres' slip lag
+        states, first order): then ``x = (q, q'_m)`` holds the velocities of the
+        massive coordinates only, and the massless ones follow from their own rows,
+        ``C_zz z' = -K_z q - C_zm q'_m`` (no inertia).
     """
     n = linear.M.shape[0]
+    z = massless(linear)
+    if z.size:
+        return _first_order_eig_massless(linear, z)
     Minv = np.linalg.inv(linear.M)
     A = np.zeros((2 * n, 2 * n))
     A[:n, n:] = np.eye(n)
@@ -66,6 +72,33 @@ def first_order_eig(linear: LinearModel) -> tuple[np.ndarray, np.ndarray, np.nda
     A[n:, n:] = -Minv @ linear.C
     lam, V = scipy.linalg.eig(A)
     return lam, V, Minv
+
+
+def massless(linear: LinearModel) -> np.ndarray:
+    """Indices of the coordinates without mass (zero row and column of M)."""
+    M = linear.M
+    return np.flatnonzero(~(np.any(M != 0.0, axis=0) | np.any(M != 0.0, axis=1)))
+
+
+def _first_order_eig_massless(linear: LinearModel, z: np.ndarray):
+    """:func:`first_order_eig` with massless coordinates ``z`` (first order)."""
+    n = linear.M.shape[0]
+    m = np.setdiff1d(np.arange(n), z)
+    M, C, K = linear.M, linear.C, linear.K
+    if np.any(C[np.ix_(m, z)] != 0.0):
+        raise ValueError("a massless coordinate's rate acts on a massive one: not a first-order state")
+    Czz_inv = np.linalg.inv(C[np.ix_(z, z)])
+    nm = m.size
+    A = np.zeros((n + nm, n + nm))
+    # q'_m = p; z' = -Czz^-1 (K_z q + C_zm p); p' = -M_mm^-1 (K_m q + C_mm p)
+    A[m, n + np.arange(nm)] = 1.0
+    A[np.ix_(z, np.arange(n))] = -Czz_inv @ K[z]
+    A[np.ix_(z, n + np.arange(nm))] = -Czz_inv @ C[np.ix_(z, m)]
+    Mmm_inv = np.linalg.inv(M[np.ix_(m, m)])
+    A[n:, :n] = -Mmm_inv @ K[m]
+    A[n:, n:] = -Mmm_inv @ C[np.ix_(m, m)]
+    lam, V = scipy.linalg.eig(A)
+    return lam, V, None
 
 
 def modes(linear: LinearModel, min_frequency_hz: float = 0.05) -> list[Mode]:

@@ -18,7 +18,7 @@ import logging
 import numpy as np
 
 from monorail_exu.config.case import Case
-from monorail_exu.linear.modes import first_order_eig
+from monorail_exu.linear.modes import first_order_eig, massless
 from monorail_exu.model.from_case import model_for_case
 from monorail_exu.model.linearize import channel_matrix, input_matrices, linearize
 
@@ -58,7 +58,8 @@ class LinearSystem:
         ``H = -omega^2 L diag(1 / (i omega - lambda)) (P + i omega Pd)`` per frequency;
         ``direct``: a batched solve per frequency (the reference). ``modal`` falls back
         to ``direct`` when the modal matrix is singular or its condition number exceeds
-        :data:`MAX_CONDITION`; :attr:`method` tells which one is used.
+        :data:`MAX_CONDITION`, or when the model has massless coordinates (tyre slip
+        lag states); :attr:`method` tells which one is used.
 
     Attributes
     ----------
@@ -116,6 +117,11 @@ class LinearSystem:
         ``q = V_q diag(1 / (i omega - lambda)) V^-1 [0; M^-1 (B + i omega Bd)] u``.
         """
         n = self.M.shape[0]
+        if massless(self.linear).size:
+            log.debug("%s at %g km/h: massless (slip lag) coordinates, solving per frequency",
+                      self.case.source, self.speed_kmh)
+            self.method = "direct"
+            return
         lam, V, Minv = first_order_eig(self.linear)
         try:
             Vinv = np.linalg.inv(V)

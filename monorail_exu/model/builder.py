@@ -12,6 +12,8 @@ damping matrix of an ``ObjectGenericODE2`` that the implicit generalized-alpha
 solver treats exactly; a pre-step function sets that object's force vector to the
 preload, the tabulated surface inputs at the end of the step and the nonlinear
 remainder (lift-off, Fiala saturation, radius deviation) of the exact contact law.
+With a relaxation length the slip lag states are further (massless) coordinates of
+that element, integrated implicitly with it.
 In the linear regime the scheme is exact; beyond it the remainder lags by one step.
 This keeps Python to one vectorized call per step.
 """
@@ -214,17 +216,23 @@ def _add_tyres(mbs, vehicle: Vehicle, tyres: RollingTyreSet, bogie_nodes):
                                      initialCoordinates=[0.0] * tyres.n_spin,
                                      initialCoordinates_t=[0.0] * tyres.n_spin,
                                      numberOfODE2Coordinates=tyres.n_spin))
+    nodes = [*bogie_nodes, nS]
+    if tyres.n_lag:   # the slip lag states: massless coordinates of the same element
+        nodes.append(mbs.AddNode(NodeGenericODE2(referenceCoordinates=[0.0] * tyres.n_lag,
+                                                 initialCoordinates=[0.0] * tyres.n_lag,
+                                                 initialCoordinates_t=[0.0] * tyres.n_lag,
+                                                 numberOfODE2Coordinates=tyres.n_lag)))
     K_lin, C_lin = tyres.linearization()
     M = np.zeros((tyres.n_q, tyres.n_q))
     K_restraint = np.zeros_like(M)
-    spin = slice(6 * tyres.n_bogies, tyres.n_q)
+    spin = slice(6 * tyres.n_bogies, 6 * tyres.n_bogies + tyres.n_spin)
     J = vehicle.driving_tyre.spin_inertia
     w_r = 2 * np.pi * vehicle.mean_position_restraint_hz
     M[spin, spin] = np.eye(tyres.n_spin) * J
     K_restraint[spin, spin] = np.eye(tyres.n_spin) * J * w_r**2
     zero = np.zeros(tyres.n_q)
     f0 = tyres.forces(zero, zero, np.zeros(tyres.n), np.zeros(tyres.n))
-    oT = mbs.AddObject(ObjectGenericODE2(nodeNumbers=[*bogie_nodes, nS], massMatrix=M,
+    oT = mbs.AddObject(ObjectGenericODE2(nodeNumbers=nodes, massMatrix=M,
                                          stiffnessMatrix=K_lin + K_restraint, dampingMatrix=C_lin,
                                          forceVector=list(f0)))
     return oT, nS, K_lin, C_lin
@@ -308,7 +316,7 @@ def _make_pre_step(model: Model):
     sd = mbs.systemData
     set_parameter = mbs.SetObjectParameter
     n_t = len(inputs.time)
-    spin_slice = slice(6 * tyres.n_bogies, tyres.n_q)
+    spin_slice = slice(6 * tyres.n_bogies, 6 * tyres.n_bogies + tyres.n_spin)
     driving = np.flatnonzero(tyres.has_spin)
     r_roll = tyres.r_roll[driving]
     speed = model.speed
@@ -319,6 +327,8 @@ def _make_pre_step(model: Model):
     next_report = [1.0]
     # Q(q*) + K q* + C q*' as one product over (f_n, f_s, f_x, q*, q*')
     force_map = np.hstack([tyres.force_matrix, K, C])
+    # the lag states' law is linear: its exact force and K q + C q' cancel
+    force_map[tyres.lag] = 0.0
     # the state is at the end of the previous call's step, unless that step was
     # rejected and is now retried with a smaller one (t not beyond the last call)
     calls = {"t": 0.0, "t_state": 0.0}
@@ -341,11 +351,13 @@ def _make_pre_step(model: Model):
             w, wd = ramp(np.array([t]), model.ramp_s)
             psid = qd[spin_slice]
             r, rt = harmonic_sum(harmonics, n_driving, speed * t / r_roll + q[spin_slice])
-            u = u.copy()
-            ud = ud.copy()
-            u[driving] += w[0] * r
-            ud[driving] += wd[0] * r + w[0] * rt * (speed / r_roll + psid)
-        f_n, f_s, f_x, delta = tyres.contact_forces(q, qd, u, ud)
+            dR = np.zeros(tyres.n)
+            dRd = np.zeros(tyres.n)
+            dR[driving] = w[0] * r
+            dRd[driving] = wd[0] * r + w[0] * rt * (speed / r_roll + psid)
+            f_n, f_s, f_x, delta = tyres.contact_forces(q, qd, u, ud, dR, dRd)
+        else:
+            f_n, f_s, f_x, delta = tyres.contact_forces(q, qd, u, ud)
         set_parameter(obj, "forceVector", force_map @ np.concatenate((f_n, f_s, f_x, q, qd)))
         if normal_force is not None:
             i = int(round(t / step))

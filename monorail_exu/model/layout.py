@@ -55,7 +55,8 @@ def tyre_layout(vehicle: Vehicle) -> list[TyreSpec]:
                     radius=dt.radius, stiffness=dt.vertical_stiffness, damping=dt.vertical_damping,
                     preload=load, cornering_stiffness=dt.cornering_stiffness,
                     slip_stiffness=dt.slip_stiffness, friction=tuple(dt.friction),
-                    spin_index=len(tyres)))
+                    spin_index=len(tyres), relaxation_length=dt.relaxation_length,
+                    effective_radius_gain=dt.effective_radius_gain))
     for b, (bname, xb) in enumerate(zip(BOGIES, bogie_x(vehicle))):
         for pos, dx in ((1, gt.wheelbase / 2), (2, -gt.wheelbase / 2)):
             for side, sy in SIDES:
@@ -65,7 +66,7 @@ def tyre_layout(vehicle: Vehicle) -> list[TyreSpec]:
                     normal=sy * ey, slip_axis=ez, surface=f"guide_upper_{side}",
                     radius=gt.radius, stiffness=gt.radial_stiffness, damping=gt.radial_damping,
                     preload=gt.preload, cornering_stiffness=gt.cornering_stiffness,
-                    slip_stiffness=0.0, friction=tuple(gt.friction)))
+                    slip_stiffness=0.0, friction=tuple(gt.friction), relaxation_length=gt.relaxation_length))
         for side, sy in SIDES:
             tyres.append(TyreSpec(
                 name=f"stabilizing_{bname}_{side}", kind="stabilizing", bogie=b,
@@ -73,7 +74,7 @@ def tyre_layout(vehicle: Vehicle) -> list[TyreSpec]:
                 normal=sy * ey, slip_axis=ez, surface=f"guide_lower_{side}",
                 radius=st.radius, stiffness=st.radial_stiffness, damping=st.radial_damping,
                 preload=st.preload, cornering_stiffness=st.cornering_stiffness,
-                slip_stiffness=0.0, friction=tuple(st.friction)))
+                slip_stiffness=0.0, friction=tuple(st.friction), relaxation_length=st.relaxation_length))
     return tyres
 
 

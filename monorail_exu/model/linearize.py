@@ -57,6 +57,10 @@ def coordinate_labels(model: Model) -> list[str]:
     start = mbs.GetNodeODE2Index(model.body_nodes["spin"])
     for k in range(model.tyres.n_spin):
         labels[start + k] = f"spin_{k}"
+    tyres = model.tyres
+    lag_names = [f"lag_{tyres.names[i]}" for i in tyres.lag_lat] + [f"lag_x_{tyres.names[i]}" for i in tyres.lag_lon]
+    for k, name in zip(np.asarray(model.tyre_coordinates)[tyres.lag], lag_names):
+        labels[int(k)] = name
     if model.bending is not None:
         labels[mbs.GetNodeODE2Index(model.bending["node"])] = "carbody_bending"
     return labels

@@ -76,6 +76,8 @@ def solve(model: Model, settings: SolverSettings, end_time: float) -> Solution:
         If Newton does not converge; the message gives the time reached and what to try.
     """
     ss = simulation_settings(settings, end_time)
+    if model.tyres.n_lag:   # massless lag states: M is singular; the start is static equilibrium
+        ss.timeIntegration.generalizedAlpha.computeInitialAccelerations = False
     mbs = model.mbs
     start = _time.perf_counter()
     try:

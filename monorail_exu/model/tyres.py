@@ -15,7 +15,15 @@ direction x:
 * Fiala slip forces (Adams/Chrono transient Fiala form): lateral from the slip angle
   alpha = atan(v_s / v), with v_s the contact point's velocity along the tyre's
   rotated slip axis; longitudinal from the slip kappa = -v_sx / v where the wheel spin
-  is a degree of freedom (driving tyres): v_sx = v + v_cx - omega (R(theta) - delta).
+  is a degree of freedom (driving tyres): v_sx = v + v_cx - omega R_e with the effective
+  rolling radius R_e = R(theta) - delta0 - g (delta - delta0), R(theta) = R + dR(theta)
+  the out-of-round radius and g the effective radius gain (1: the hub-to-contact
+  distance R(theta) - delta; the static circumference is 2 pi (R - delta0) for any g);
+* slip relaxation (relaxation length sigma > 0): the slip that enters the Fiala law is
+  a state, the lagged slip e / sigma with de/dt + (v / sigma) e = v tan(alpha) (and
+  v kappa longitudinally), the stretched-string form of (sigma / v) dF/dt + F = F_steady
+  (Pacejka, Tyre and Vehicle Dynamics, 3rd ed., sec. 7.2.2); exact for the linear
+  law. Each lag state is a massless coordinate of the element.
 
 Kinematics are linear in the bodies' coordinates (small rotations; rigid-body
 angles stay below 1e-2 rad on a straight track, so the neglected terms are of order
@@ -53,6 +61,8 @@ class TyreSpec:
     slip_stiffness: float      # Fiala C_slip, N (0: free rolling, no spin DOF)
     friction: tuple[float, float]
     spin_index: int = -1       # index of its spin coordinate, -1 for none
+    relaxation_length: float = 0.0     # sigma of the slip forces, m (0: no lag)
+    effective_radius_gain: float = 1.0  # dR_e / d(delta) of a driving tyre
 
     @property
     def static_deflection(self) -> float:
@@ -72,7 +82,9 @@ class RollingTyreSet:
     Generalized coordinates q (length ``n_q``): for each bogie its 6 rigid-body
     coordinates (displacement x, y, z in m; small rotations about x, y, z in rad),
     then one spin-angle deviation per driving tyre (rad, relative to nominal rolling
-    at v / rolling radius).
+    at v / rolling radius), then the lag states e (m, massless) of the tyres with a
+    relaxation length: one lateral per such tyre, then one longitudinal per such
+    driving tyre with slip stiffness.
 
     Parameters
     ----------
@@ -96,7 +108,14 @@ class RollingTyreSet:
         t = self.tyres
         self.n = len(t)
         self.n_spin = sum(1 for x in t if x.spin_index >= 0)
-        self.n_q = 6 * self.n_bogies + self.n_spin
+        sigma = np.array([x.relaxation_length for x in t])
+        self.lag_lat = np.flatnonzero(sigma > 0)
+        self.lag_lon = np.array([i for i in self.lag_lat if t[i].spin_index >= 0 and t[i].slip_stiffness > 0],
+                                dtype=int)
+        self.n_lag = len(self.lag_lat) + len(self.lag_lon)
+        self.n_q = 6 * self.n_bogies + self.n_spin + self.n_lag
+        self.lag = slice(6 * self.n_bogies + self.n_spin, self.n_q)
+        self.sigma = sigma
         self.names = [x.name for x in t]
         self.kind = np.array([x.kind for x in t])
         self.k = np.array([x.stiffness for x in t])
@@ -131,6 +150,20 @@ class RollingTyreSet:
         self._safe_c_slip = np.where(self._k_d > 0, self._k_d, 1.0)
         self._third_c_alpha = self.c_alpha / 3.0
         self._du = self.u_max - self.u_min
+        gain = np.array([x.effective_radius_gain for x in t])[d]
+        self._gain = None if np.all(gain == 1.0) else gain
+        self._setup_lag()
+
+    def _setup_lag(self):
+        """Index maps and row scales of the lag states (see the module docstring)."""
+        d = list(self.driving)
+        self._lon_in_d = np.array([d.index(i) for i in self.lag_lon], dtype=int)
+        # each lag row is scaled by the force per unit lag, C / sigma (N/m), so that its
+        # stiffness and damping are of the size of the tyres' own
+        lat = np.where(self.c_alpha[self.lag_lat] > 0, self.c_alpha[self.lag_lat], 1.0)
+        lon = self.c_slip[self.lag_lon]
+        self._lag_sigma = np.concatenate([self.sigma[self.lag_lat], self.sigma[self.lag_lon]])
+        self._lag_scale = np.concatenate([lat, lon]) / self._lag_sigma
 
     def _jacobians(self):
         n, nq = self.n, self.n_q
@@ -153,6 +186,9 @@ class RollingTyreSet:
 
     # -- the constitutive law --------------------------------------------------------
     def contact_forces(self, q, qd, u, ud, dR=None, dRd=None):
+        return self._law(q, qd, u, ud, dR, dRd)[:4]
+
+    def _law(self, q, qd, u, ud, dR=None, dRd=None):
         """Normal, lateral and longitudinal force of every tyre.
 
         Parameters
@@ -172,6 +208,8 @@ class RollingTyreSet:
             Longitudinal force of the driving tyres, N.
         delta : ndarray, shape (n,)
             Radial deflection, m (<= 0: the tyre is off the beam).
+
+        ``_law`` also returns the instantaneous slips tan(alpha) (n,) and kappa (n_driving,).
         """
         n, nd = self.n, len(self.driving)
         rates = self._rates @ qd
@@ -186,10 +224,21 @@ class RollingTyreSet:
         f_n += self.c * ddelta
         f_n[(f_n < 0.0) | (delta <= 0.0)] = 0.0
         tan_a = rates[n:2 * n] + disp[n:]
-        # longitudinal slip; the hub's height above the surface is the rolling radius
+        # longitudinal slip; R_e - (R - delta0) = g (d_n - u) + (1 - g) dR
         d = self._d
-        v_sx = rates[2 * n:2 * n + nd] - (self._v_over_r + rates[2 * n + nd:]) * (d_n[d] - u[d])
+        radius = d_n[d] - u[d]
+        if self._gain is not None:
+            radius = self._gain * radius
+            if dR is not None:
+                radius += (1.0 - self._gain) * dR[d]
+        v_sx = rates[2 * n:2 * n + nd] - (self._v_over_r + rates[2 * n + nd:2 * n + 2 * nd]) * radius
         kappa = v_sx * (-1.0 / self.speed)
+        tan_a0, kappa0 = tan_a, kappa
+        if self.n_lag:
+            e = q[self.lag] / self._lag_sigma
+            tan_a, kappa = tan_a.copy(), kappa.copy()
+            tan_a[self.lag_lat] = e[:len(self.lag_lat)]
+            kappa[self._lon_in_d] = e[len(self.lag_lat):]
         slip = tan_a * tan_a
         slip[d] += kappa * kappa
         np.sqrt(slip, out=slip)
@@ -206,7 +255,15 @@ class RollingTyreSet:
         beyond = r >= 1.0
         g[beyond] = 1.0 - 0.5 / r[beyond]
         f_x = np.sign(kappa) * ufd * g * self._has_slip
-        return f_n, f_s, f_x, delta
+        return f_n, f_s, f_x, delta, tan_a0, kappa0
+
+    def lag_forces(self, q, qd, tan_a, kappa):
+        """Generalized forces on the lag states, shape (n_lag,): C / sigma times
+        (v slip - de/dt - (v / sigma) e), zero along the solution (massless coordinates)."""
+        slip = np.concatenate([tan_a[self.lag_lat], kappa[self._lon_in_d]])
+        v = self.speed
+        e, ed = q[self.lag], qd[self.lag]
+        return self._lag_scale * (v * slip - ed - (v / self._lag_sigma) * e)
 
     def generalized_forces(self, f_n, f_s, f_x):
         """Generalized forces on q of the given tyre forces (virtual power)."""
@@ -214,8 +271,11 @@ class RollingTyreSet:
 
     def forces(self, q, qd, u, ud, dR=None, dRd=None):
         """Exact generalized tyre forces at (q, qd) and the inputs, shape (n_q,)."""
-        f_n, f_s, f_x, _ = self.contact_forces(q, qd, u, ud, dR, dRd)
-        return self.generalized_forces(f_n, f_s, f_x)
+        f_n, f_s, f_x, _, tan_a, kappa = self._law(q, qd, u, ud, dR, dRd)
+        out = self.generalized_forces(f_n, f_s, f_x)
+        if self.n_lag:
+            out[self.lag] += self.lag_forces(q, qd, tan_a, kappa)
+        return out
 
     def linearization(self, eps: float = 1e-7):
         """Stiffness and damping matrices about static equilibrium (q = 0, no input).
