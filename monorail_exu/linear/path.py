@@ -114,6 +114,7 @@ class _Line:
 
     frequency_hz: float
     weights: np.ndarray          # (n_tyres,) complex input amplitude, m
+    radius: bool = False         # the weights are radius deviations (method 2), not surface inputs
 
 
 # --------------------------------------------------------------------------------------
@@ -177,19 +178,21 @@ def _deterministic_lines(case: Case, system: LinearSystem) -> list[_Line]:
 
     Out-of-round (either method): under driving tyre j ``u_j = e cos(2 pi n v t / C_j +
     phi)`` (distance travelled, not the tyre's track position), i.e. the complex input
-    ``e exp(i phi)`` at ``f = n v / C_j``. Method 2 (``radius_deviation``) is, linearly,
-    the same input (the model adds the radius deviation to the surface input), so both
-    use the surface-input matrices. Shaker: ``A sin(2 pi f t)`` under every driving
+    ``e exp(i phi)`` at ``f = n v / C_j``. Method 1 is a surface input; method 2
+    (``radius_deviation``) a radius deviation, which deflects the tyre alike but also
+    lengthens its hub-to-contact distance (the wheel's once-per-revolution tangential
+    speed variation): it uses the radius-input matrices. Shaker: ``A sin(2 pi f t)`` under every driving
     tyre, the complex input ``-i A``.
     """
     n_t = len(system.tyre_names)
     v = system.speed
     names = [system.tyre_names[i] for i in system.driving]
+    radius = case.wheels.method == "radius_deviation"
     raw = []
     for h in resolve_harmonics(case.wheels, names):
         w = np.zeros(n_t, dtype=complex)
         w[int(system.driving[h.tyre])] = h.amplitude * np.exp(1j * h.phase)
-        raw.append(_Line(float(h.order * v / system.rolling_circumference[h.tyre]), w))
+        raw.append(_Line(float(h.order * v / system.rolling_circumference[h.tyre]), w, radius))
     shaker = case.track.shaker
     if shaker is not None:
         for f in shaker.frequencies_hz:
@@ -199,7 +202,8 @@ def _deterministic_lines(case: Case, system: LinearSystem) -> list[_Line]:
     # one line per frequency (amplitudes at one frequency add coherently)
     merged: list[_Line] = []
     for line in sorted(raw, key=lambda x: x.frequency_hz):
-        if merged and np.isclose(merged[-1].frequency_hz, line.frequency_hz, rtol=1e-9, atol=0.0):
+        if (merged and merged[-1].radius == line.radius
+                and np.isclose(merged[-1].frequency_hz, line.frequency_hz, rtol=1e-9, atol=0.0)):
             merged[-1].weights = merged[-1].weights + line.weights
         else:
             merged.append(line)
@@ -210,10 +214,15 @@ def _line_amplitudes(system: LinearSystem, lines: list[_Line]) -> np.ndarray:
     """Complex acceleration amplitude of every line, m/s^2, shape (n_ch, n_lines)."""
     if not lines:
         return np.zeros((len(system.channels), 0), dtype=complex)
-    f = np.array([ln.frequency_hz for ln in lines])
-    gains = np.stack([ln.weights for ln in lines], axis=1)
-    y = system.pattern_transfer(f, gains)               # every line at every frequency
-    return y[np.arange(f.size), :, np.arange(f.size)].T
+    out = np.zeros((len(system.channels), len(lines)), dtype=complex)
+    for radius in (False, True):
+        k = np.array([i for i, ln in enumerate(lines) if ln.radius == radius], dtype=int)
+        if k.size:
+            f = np.array([lines[i].frequency_hz for i in k])
+            gains = np.stack([lines[i].weights for i in k], axis=1)
+            y = system.pattern_transfer(f, gains, radius=radius)     # every line at every frequency
+            out[:, k] = y[np.arange(k.size), :, np.arange(k.size)].T
+    return out
 
 
 def _random_psd(system: LinearSystem, profiles: list[TrackProfile], frequency_hz: np.ndarray) -> np.ndarray:

@@ -75,6 +75,9 @@ class LinearSystem:
         M, C, K and the coordinate labels.
     B, Bd : ndarray, shape (n, n_tyres)
         Generalized force per m and per m/s of surface input.
+    BR, BdR : ndarray, shape (n, n_tyres)
+        The same per m and per m/s of each tyre's radius deviation (method 2 of the
+        wheel out-of-round).
     R : ndarray, shape (n_ch, n)
         Displacement of every channel per coordinate, m/m.
 
@@ -103,6 +106,7 @@ class LinearSystem:
         self.linear = linearize(model)
         self.M, self.C, self.K = self.linear.M, self.linear.C, self.linear.K
         self.B, self.Bd = input_matrices(model)
+        self.BR, self.BdR = input_matrices(model, radius=True)
         if channels is None:
             channels = [f"{s}_{ax}" for s in model.vehicle.sensors for ax in _AXES]
         self.channels = list(channels)
@@ -136,6 +140,7 @@ class LinearSystem:
         self.L = self.R @ V[:n]                              # (n_ch, 2n)
         load = Vinv[:, n:] @ Minv                            # (2n, n)
         self.P0, self.P1 = load @ self.B, load @ self.Bd     # (2n, n_tyres)
+        self.P0R, self.P1R = load @ self.BR, load @ self.BdR
 
     # the vehicle -------------------------------------------------------------------------
     def rolling_circumference_m(self) -> float:
@@ -168,7 +173,7 @@ class LinearSystem:
         """
         return self.pattern_transfer(frequency_hz, np.eye(len(self.tyre_names)))
 
-    def pattern_transfer(self, frequency_hz, gains, delayed: bool = False) -> np.ndarray:
+    def pattern_transfer(self, frequency_hz, gains, delayed: bool = False, radius: bool = False) -> np.ndarray:
         """Acceleration of every channel per input pattern.
 
         Parameters
@@ -180,6 +185,8 @@ class LinearSystem:
         delayed : bool
             Multiply tyre i's input by ``exp(i omega a_i / v)``: a track feature that
             tyre i at longitudinal position a_i meets a_i / v earlier than the car centre.
+        radius : bool
+            The gains are radius deviations of the tyres (``BR``, ``BdR``), not surface inputs.
 
         Returns
         -------
@@ -190,7 +197,7 @@ class LinearSystem:
         G = np.asarray(gains)
         G = G.astype(complex if np.iscomplexobj(G) else float)
         if self.method == "direct":
-            H = self._direct(f)
+            H = self._direct(f, radius)
             if delayed:
                 H = H * self.delays(f)[:, None, :]
             return np.einsum("fct,tp->fcp", H, G)
@@ -204,8 +211,9 @@ class LinearSystem:
         else:
             pos, S = np.zeros(1), np.ones((1, n_t))
         # (2n, n_pat, n_pos) per load matrix
-        Q0 = np.einsum("rt,jt,tp->rpj", self.P0, S, G)
-        Q1 = np.einsum("rt,jt,tp->rpj", self.P1, S, G)
+        P0, P1 = (self.P0R, self.P1R) if radius else (self.P0, self.P1)
+        Q0 = np.einsum("rt,jt,tp->rpj", P0, S, G)
+        Q1 = np.einsum("rt,jt,tp->rpj", P1, S, G)
         n2, n_ch = self.lam.size, len(self.channels)
         out = np.empty((f.size, n_ch, n_p), dtype=complex)
         block = max(1, _MAX_MNK // max(n2 * n_p * pos.size, n_ch * n2 * n_p))
@@ -219,16 +227,17 @@ class LinearSystem:
             out[lo:lo + block] = (-(wb ** 2) * Y).transpose(2, 0, 1)
         return out
 
-    def _direct(self, f: np.ndarray) -> np.ndarray:
+    def _direct(self, f: np.ndarray, radius: bool = False) -> np.ndarray:
         """``-omega^2 R (-omega^2 M + i omega C + K)^-1 (B + i omega Bd)`` by batched solves,
         shape (n_f, n_ch, n_tyres)."""
         w = 2 * np.pi * f
         iw = 1j * w
-        out = np.empty((f.size, len(self.channels), self.B.shape[1]), dtype=complex)
+        B, Bd = (self.BR, self.BdR) if radius else (self.B, self.Bd)
+        out = np.empty((f.size, len(self.channels), B.shape[1]), dtype=complex)
         for lo in range(0, f.size, _DIRECT_BLOCK):
             wb, iwb = w[lo:lo + _DIRECT_BLOCK], iw[lo:lo + _DIRECT_BLOCK]
             D = -(wb ** 2)[:, None, None] * self.M + iwb[:, None, None] * self.C + self.K
-            F = self.B[None, :, :] + iwb[:, None, None] * self.Bd[None, :, :]
+            F = B[None, :, :] + iwb[:, None, None] * Bd[None, :, :]
             try:
                 q = np.linalg.solve(D, F)
             except np.linalg.LinAlgError:

@@ -77,8 +77,10 @@ def linearize(model: Model) -> LinearModel:
     return LinearModel(np.asarray(M), np.asarray(D), np.asarray(K), coordinate_labels(model), model.speed)
 
 
-def input_matrices(model: Model) -> tuple[np.ndarray, np.ndarray]:
-    """Generalized force per unit surface input under each tyre, in system coordinates.
+def input_matrices(model: Model, radius: bool = False) -> tuple[np.ndarray, np.ndarray]:
+    """Generalized force per unit surface input (or, with ``radius``, per unit radius
+    deviation, see :meth:`~monorail_exu.model.tyres.RollingTyreSet.input_matrices`) under
+    each tyre, in system coordinates.
 
     Returns
     -------
@@ -88,7 +90,7 @@ def input_matrices(model: Model) -> tuple[np.ndarray, np.ndarray]:
         equilibrium: M q'' + C q' + K q = B u + Bd u'.
     """
     n = model.mbs.systemData.ODE2Size()
-    b, bd = model.tyres.input_matrices()
+    b, bd = model.tyres.input_matrices(radius)
     B = np.zeros((n, model.tyres.n))
     Bd = np.zeros((n, model.tyres.n))
     B[model.tyre_coordinates] = b

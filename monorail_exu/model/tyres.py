@@ -300,16 +300,28 @@ class RollingTyreSet:
             C[:, j] = -(self.forces(z, e, zu, zu) - self.forces(z, -e, zu, zu)) / (2 * eps)
         return K, C
 
-    def input_matrices(self):
-        """Generalized force per unit surface displacement and rate (n_q, n) each."""
+    def input_matrices(self, radius: bool = False):
+        """Generalized force per unit input and input rate, (n_q, n) each.
+
+        Parameters
+        ----------
+        radius : bool
+            False: the beam surface displacement along each tyre's normal (m, m/s);
+            True: each tyre's radius deviation dR and its rate (m, m/s), which deflects
+            the tyre as a surface input does but also lengthens its hub-to-contact distance.
+        """
         z = np.zeros(self.n_q)
         zu = np.zeros(self.n)
         eps = 1e-7
         B = np.zeros((self.n_q, self.n))
         Bd = np.zeros((self.n_q, self.n))
+
+        def force(x, xd):
+            return self.forces(z, z, zu, zu, x, xd) if radius else self.forces(z, z, x, xd)
+
         for i in range(self.n):
             e = np.zeros(self.n)
             e[i] = eps
-            B[:, i] = (self.forces(z, z, e, zu) - self.forces(z, z, -e, zu)) / (2 * eps)
-            Bd[:, i] = (self.forces(z, z, zu, e) - self.forces(z, z, zu, -e)) / (2 * eps)
+            B[:, i] = (force(e, zu) - force(-e, zu)) / (2 * eps)
+            Bd[:, i] = (force(zu, e) - force(zu, -e)) / (2 * eps)
         return B, Bd

@@ -185,9 +185,11 @@ def test_linear_response_matches_metrics():
     # the in-phase out-of-round of all tyres: 1 mm under every driving tyre
     H = F.transfer_function(case, 60.0, f0, "carbody_front_z")
     assert abs(amp["carbody_front_z"]) == pytest.approx(1e-3 * abs(H), rel=1e-10)
-    # both out-of-round methods are the same linear input
+    # method 2 deflects the tyre as method 1 does, and lengthens the hub-to-contact distance:
+    # the vertical line nearly the same, the longitudinal one not
     method2 = F.linear_run_metrics(oor_case(**{"wheels.method": "radius_deviation"}), 60.0)
-    assert method2 == pytest.approx(metrics, rel=1e-12)
+    assert method2["carbody_front_z.oor_amplitude"] == pytest.approx(metrics["carbody_front_z.oor_amplitude"],
+                                                                     rel=0.03)
     # a smooth beam leaves only the line; no out-of-round gives a zero line amplitude
     smooth = F.linear_run_metrics(oor_case(**{"track.scale": 0.0}), 60.0)
     assert smooth["carbody_front_z.rms"] == pytest.approx(abs(amp["carbody_front_z"]) / np.sqrt(2))

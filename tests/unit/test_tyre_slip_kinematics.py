@@ -58,3 +58,17 @@ def test_effective_radius_gain(gain):
     d = list(t.driving)
     assert np.allclose(f_x[[d.index(i) for i in front]], -t.c_slip[front] * omega * gain * 1e-3 / V, rtol=1e-9,
                        atol=1e-6)
+
+
+def test_radius_input_differs_from_surface_input_by_the_hub_to_contact_term():
+    """Linearly, a radius deviation dR is a surface input minus its effect on the rolling
+    radius: B_R - B = J_x^T C_slip omega / v per driving tyre (f_x = -C_slip v_sx / v with
+    v_sx = ... + omega u for a surface input u and no dR term)."""
+    t = tyre_set()
+    B, Bd = t.input_matrices()
+    BR, BdR = t.input_matrices(radius=True)
+    expected = np.zeros_like(B)
+    for i in t.driving:
+        expected[:, i] = t.J_x[i] * t.c_slip[i] * (V / t.r_roll[i]) / V
+    np.testing.assert_allclose(BR - B, expected, rtol=1e-6, atol=1e-6 * np.abs(B).max())
+    np.testing.assert_allclose(BdR, Bd, rtol=1e-9, atol=1e-9 * np.abs(Bd).max())
