@@ -327,8 +327,8 @@ def _make_pre_step(model: Model):
     next_report = [1.0]
     # Q(q*) + K q* + C q*' as one product over (f_n, f_s, f_x, q*, q*')
     force_map = np.hstack([tyres.force_matrix, K, C])
-    # the lag states' law is linear: its exact force and K q + C q' cancel
-    force_map[tyres.lag] = 0.0
+    lag = tyres.lag
+    law = tyres.forces_and_slips if tyres.n_lag else None
     # the state is at the end of the previous call's step, unless that step was
     # rejected and is now retried with a smaller one (t not beyond the last call)
     calls = {"t": 0.0, "t_state": 0.0}
@@ -355,10 +355,16 @@ def _make_pre_step(model: Model):
             dRd = np.zeros(tyres.n)
             dR[driving] = w[0] * r
             dRd[driving] = wd[0] * r + w[0] * rt * (speed / r_roll + psid)
-            f_n, f_s, f_x, delta = tyres.contact_forces(q, qd, u, ud, dR, dRd)
         else:
-            f_n, f_s, f_x, delta = tyres.contact_forces(q, qd, u, ud)
-        set_parameter(obj, "forceVector", force_map @ np.concatenate((f_n, f_s, f_x, q, qd)))
+            dR = dRd = None
+        if law is None:
+            f_n, f_s, f_x, delta = tyres.contact_forces(q, qd, u, ud, dR, dRd)
+            set_parameter(obj, "forceVector", force_map @ np.concatenate((f_n, f_s, f_x, q, qd)))
+        else:   # the lag states' exact law is linear; what K q + C q' leaves is its input part
+            f_n, f_s, f_x, delta, tan_a, kappa = law(q, qd, u, ud, dR, dRd)
+            force = force_map @ np.concatenate((f_n, f_s, f_x, q, qd))
+            force[lag] += tyres.lag_forces(q, qd, tan_a, kappa)
+            set_parameter(obj, "forceVector", force)
         if normal_force is not None:
             i = int(round(t / step))
             if 0 <= i < n_t:

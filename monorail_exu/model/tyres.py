@@ -186,9 +186,9 @@ class RollingTyreSet:
 
     # -- the constitutive law --------------------------------------------------------
     def contact_forces(self, q, qd, u, ud, dR=None, dRd=None):
-        return self._law(q, qd, u, ud, dR, dRd)[:4]
+        return self.forces_and_slips(q, qd, u, ud, dR, dRd)[:4]
 
-    def _law(self, q, qd, u, ud, dR=None, dRd=None):
+    def forces_and_slips(self, q, qd, u, ud, dR=None, dRd=None):
         """Normal, lateral and longitudinal force of every tyre.
 
         Parameters
@@ -209,7 +209,8 @@ class RollingTyreSet:
         delta : ndarray, shape (n,)
             Radial deflection, m (<= 0: the tyre is off the beam).
 
-        ``_law`` also returns the instantaneous slips tan(alpha) (n,) and kappa (n_driving,).
+        :meth:`forces_and_slips` also returns the instantaneous (not lagged) slips tan(alpha), shape
+        (n,), and kappa, shape (n_driving,).
         """
         n, nd = self.n, len(self.driving)
         rates = self._rates @ qd
@@ -271,7 +272,7 @@ class RollingTyreSet:
 
     def forces(self, q, qd, u, ud, dR=None, dRd=None):
         """Exact generalized tyre forces at (q, qd) and the inputs, shape (n_q,)."""
-        f_n, f_s, f_x, _, tan_a, kappa = self._law(q, qd, u, ud, dR, dRd)
+        f_n, f_s, f_x, _, tan_a, kappa = self.forces_and_slips(q, qd, u, ud, dR, dRd)
         out = self.generalized_forces(f_n, f_s, f_x)
         if self.n_lag:
             out[self.lag] += self.lag_forces(q, qd, tan_a, kappa)

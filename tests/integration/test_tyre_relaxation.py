@@ -118,3 +118,25 @@ def test_linear_model_carries_the_lag(speed_kmh):
     base = linearize(model_for_case(load_case(CASES / "chongqing_oor.yaml"), speed_kmh))
     side = sum(t.cornering_stiffness for t in tyres.tyres if t.kind != "driving" and t.bogie == 0) / v
     assert base.C[bounce, bounce] - lin.C[bounce, bounce] == pytest.approx(side, rel=1e-5)   # central differences
+
+
+@pytest.mark.parametrize("speed_kmh", [40.0, 60.0])
+def test_vehicle_time_domain_agrees_with_linear_path_with_relaxation(speed_kmh):
+    """All tyres relaxed (sigma = 0.5 m), 6 mm in-phase runout on a smooth beam: the line
+    amplitudes of the time integration and of the linear path agree within 3 % (without
+    relaxation they agree within 2 %, the generalized-alpha and run-in error)."""
+    from monorail_exu.analysis.lines import line_amplitude
+    from monorail_exu.linear.path import _metrics
+    from monorail_exu.linear.system import LinearSystem
+    from monorail_exu.simulation.run import simulate_run
+    from tests.conftest import short
+
+    changes = short({"track.scale": 0.0, **{f"overrides.{k}_tyre.relaxation_length": 0.5
+                                            for k in ("driving", "guide", "stabilizing")}}, duration=10.0)
+    case = load_case(CASES / "chongqing_oor.yaml", changes)
+    channels = ["carbody_front_z", "carbody_front_x", "bogie_front_z", "bogie_front_x"]
+    linear = _metrics(case, LinearSystem(case, speed_kmh, channels))
+    run = simulate_run(case, speed_kmh)
+    for ch in channels:
+        measured = line_amplitude(run.response[ch], 200.0, linear["oor_frequency_hz"])
+        assert measured == pytest.approx(linear[f"{ch}.oor_amplitude"], rel=0.03), ch
