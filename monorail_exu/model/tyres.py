@@ -22,7 +22,7 @@ direction x:
 * slip relaxation (relaxation length sigma > 0): the slip that enters the Fiala law is
   a state, the lagged slip e / sigma with de/dt + (v / sigma) e = v tan(alpha) (and
   v kappa longitudinally), the stretched-string form of (sigma / v) dF/dt + F = F_steady
-  (Pacejka, Tyre and Vehicle Dynamics, 3rd ed., sec. 7.2.2); exact for the linear
+  (Pacejka, Tyre and Vehicle Dynamics, 3rd ed., chs. 7-8; docs/references.md sec. 6); exact for the linear
   law. Each lag state is a massless coordinate of the element.
 
 Kinematics are linear in the bodies' coordinates (small rotations; rigid-body
