@@ -64,7 +64,7 @@ def first_order_eig(linear: LinearModel) -> tuple[np.ndarray, np.ndarray, np.nda
     n = linear.M.shape[0]
     z = massless(linear)
     if z.size:
-        return _first_order_eig_massless(linear, z)
+        return (*first_order_eig_massless(linear, z)[:2], None)
     Minv = np.linalg.inv(linear.M)
     A = np.zeros((2 * n, 2 * n))
     A[:n, n:] = np.eye(n)
@@ -80,8 +80,19 @@ def massless(linear: LinearModel) -> np.ndarray:
     return np.flatnonzero(~(np.any(M != 0.0, axis=0) | np.any(M != 0.0, axis=1)))
 
 
-def _first_order_eig_massless(linear: LinearModel, z: np.ndarray):
-    """:func:`first_order_eig` with massless coordinates ``z`` (first order)."""
+def first_order_eig_massless(linear: LinearModel, z: np.ndarray):
+    """:func:`first_order_eig` with massless coordinates ``z`` (first-order states).
+
+    ``x = (q, q'_m)``, ``x' = A x + G f`` for generalized forces f.
+
+    Returns
+    -------
+    lam : ndarray of complex, shape (n + n_m,)
+    V : ndarray of complex, shape (n + n_m, n + n_m)
+        Right eigenvectors; rows ``:n`` displacement of every coordinate.
+    G : ndarray, shape (n + n_m, n)
+        Input matrix of the generalized forces.
+    """
     n = linear.M.shape[0]
     m = np.setdiff1d(np.arange(n), z)
     M, C, K = linear.M, linear.C, linear.K
@@ -97,8 +108,11 @@ def _first_order_eig_massless(linear: LinearModel, z: np.ndarray):
     Mmm_inv = np.linalg.inv(M[np.ix_(m, m)])
     A[n:, :n] = -Mmm_inv @ K[m]
     A[n:, n:] = -Mmm_inv @ C[np.ix_(m, m)]
+    G = np.zeros((n + nm, n))
+    G[np.ix_(z, z)] = Czz_inv
+    G[n:, m] = Mmm_inv
     lam, V = scipy.linalg.eig(A)
-    return lam, V, None
+    return lam, V, G
 
 
 def modes(linear: LinearModel, min_frequency_hz: float = 0.05) -> list[Mode]:

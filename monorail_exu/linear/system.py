@@ -18,7 +18,7 @@ import logging
 import numpy as np
 
 from monorail_exu.config.case import Case
-from monorail_exu.linear.modes import first_order_eig, massless
+from monorail_exu.linear.modes import first_order_eig, first_order_eig_massless, massless
 from monorail_exu.model.from_case import model_for_case
 from monorail_exu.model.linearize import channel_matrix, input_matrices, linearize
 
@@ -58,8 +58,8 @@ class LinearSystem:
         ``H = -omega^2 L diag(1 / (i omega - lambda)) (P + i omega Pd)`` per frequency;
         ``direct``: a batched solve per frequency (the reference). ``modal`` falls back
         to ``direct`` when the modal matrix is singular or its condition number exceeds
-        :data:`MAX_CONDITION`, or when the model has massless coordinates (tyre slip
-        lag states); :attr:`method` tells which one is used.
+        :data:`MAX_CONDITION`; :attr:`method` tells which one is used. Massless
+        coordinates (tyre slip lag states) are first-order states of the modal form.
 
     Attributes
     ----------
@@ -121,12 +121,11 @@ class LinearSystem:
         ``q = V_q diag(1 / (i omega - lambda)) V^-1 [0; M^-1 (B + i omega Bd)] u``.
         """
         n = self.M.shape[0]
-        if massless(self.linear).size:
-            log.debug("%s at %g km/h: massless (slip lag) coordinates, solving per frequency",
-                      self.case.source, self.speed_kmh)
-            self.method = "direct"
-            return
-        lam, V, Minv = first_order_eig(self.linear)
+        z = massless(self.linear)
+        if z.size:   # slip lag states: x = (q, q' of the massive coordinates)
+            lam, V, G = first_order_eig_massless(self.linear, z)
+        else:
+            lam, V, Minv = first_order_eig(self.linear)
         try:
             Vinv = np.linalg.inv(V)
         except np.linalg.LinAlgError:
@@ -138,7 +137,7 @@ class LinearSystem:
             return
         self.lam = lam
         self.L = self.R @ V[:n]                              # (n_ch, 2n)
-        load = Vinv[:, n:] @ Minv                            # (2n, n)
+        load = Vinv @ G if z.size else Vinv[:, n:] @ Minv    # (2n, n)
         self.P0, self.P1 = load @ self.B, load @ self.Bd     # (2n, n_tyres)
         self.P0R, self.P1R = load @ self.BR, load @ self.BdR
 

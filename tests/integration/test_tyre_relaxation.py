@@ -140,3 +140,35 @@ def test_vehicle_time_domain_agrees_with_linear_path_with_relaxation(speed_kmh):
     for ch in channels:
         measured = line_amplitude(run.response[ch], 200.0, linear["oor_frequency_hz"])
         assert measured == pytest.approx(linear[f"{ch}.oor_amplitude"], rel=0.03), ch
+
+
+def relaxed_case(sigma=0.4):
+    return load_case(CASES / "chongqing_oor.yaml", {f"overrides.{k}_tyre.relaxation_length": sigma
+                                                     for k in ("driving", "guide", "stabilizing")})
+
+
+def test_modal_sweep_with_lag_states_equals_direct_solve():
+    from monorail_exu.linear.system import LinearSystem
+
+    channels = ["carbody_front_z", "bogie_rear_z", "carbody_front_x"]
+    f = np.array([0.7, 1.3, 3.7, 5.6, 17.0])
+    modal = LinearSystem(relaxed_case(), 55.0, channels)
+    direct = LinearSystem(relaxed_case(), 55.0, channels, method="direct")
+    assert modal.method == "modal" and direct.method == "direct"
+    H = direct.transfer(f)
+    np.testing.assert_allclose(modal.transfer(f), H, rtol=1e-7, atol=1e-10 * np.abs(H).max())
+
+
+def test_eigenvalues_with_lag_states_solve_the_characteristic_equation():
+    """Every eigenvalue of the first-order form with massless coordinates makes
+    lambda^2 M + lambda C + K singular (smallest singular value < 1e-9 of the largest)."""
+    from monorail_exu.linear.modes import first_order_eig, modes
+
+    lin = linearize(model_for_case(relaxed_case(), 60.0))
+    lam, _, Minv = first_order_eig(lin)
+    assert Minv is None and lam.size == 2 * lin.M.shape[0] - np.count_nonzero(np.diag(lin.M) == 0)
+    for s in lam[np.abs(lam) > 1.0]:
+        sv = np.linalg.svd(s * s * lin.M + s * lin.C + lin.K, compute_uv=False)
+        assert sv[-1] < 1e-9 * sv[0], s
+    labels = [m.label for m in modes(lin)]
+    assert "bogie_front_bounce" in labels and not any(x.startswith("lag_") for x in labels)
