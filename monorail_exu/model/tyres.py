@@ -294,11 +294,14 @@ class RollingTyreSet:
         zu = np.zeros(self.n)
         K = np.zeros((nq, nq))
         C = np.zeros((nq, nq))
+        # a lag state e enters the law as the slip e / sigma: the same small slip per step
+        step = np.full(nq, eps)
+        step[self.lag] *= self._lag_sigma
         for j in range(nq):
             e = np.zeros(nq)
-            e[j] = eps
-            K[:, j] = -(self.forces(e, z, zu, zu) - self.forces(-e, z, zu, zu)) / (2 * eps)
-            C[:, j] = -(self.forces(z, e, zu, zu) - self.forces(z, -e, zu, zu)) / (2 * eps)
+            e[j] = step[j]
+            K[:, j] = -(self.forces(e, z, zu, zu) - self.forces(-e, z, zu, zu)) / (2 * step[j])
+            C[:, j] = -(self.forces(z, e, zu, zu) - self.forces(z, -e, zu, zu)) / (2 * step[j])
         return K, C
 
     def input_matrices(self, radius: bool = False):

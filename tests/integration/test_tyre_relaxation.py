@@ -175,13 +175,14 @@ def test_eigenvalues_with_lag_states_solve_the_characteristic_equation():
 
 
 def test_a_vanishing_relaxation_length_tends_to_the_instantaneous_law():
-    """sigma = 0.1 mm against sigma = 0 (no lag state at all) in the linear path: the
-    transfer differs by O(omega sigma / v) < 1e-4 up to 20 Hz."""
+    """sigma -> 0 against sigma = 0 (no lag state at all) in the linear path: the transfer
+    converges to it at first order in omega sigma / v (the lag 1 - i omega sigma / v + ...)."""
     from monorail_exu.linear.system import LinearSystem
 
     f = np.array([1.2, 5.6, 20.0])
     channels = ["carbody_front_z", "bogie_front_z", "bogie_front_x"]
-    base = load_case(CASES / "chongqing_oor.yaml")
-    H0 = LinearSystem(base, 60.0, channels).transfer(f)
-    H1 = LinearSystem(relaxed_case(1e-4), 60.0, channels).transfer(f)
-    np.testing.assert_allclose(H1, H0, rtol=1e-3, atol=1e-4 * np.abs(H0).max())
+    H0 = LinearSystem(load_case(CASES / "chongqing_oor.yaml"), 60.0, channels).transfer(f)
+    err = {s: np.abs(LinearSystem(relaxed_case(s), 60.0, channels).transfer(f) - H0).max() / np.abs(H0).max()
+           for s in (1e-3, 1e-4)}
+    assert err[1e-4] < 1e-4
+    assert 9.0 < err[1e-3] / err[1e-4] < 11.0
