@@ -19,7 +19,7 @@ import numpy as np
 
 from monorail_exu.config.case import Case
 from monorail_exu.inputs.wheels import Harmonic
-from monorail_exu.linear.modes import first_order_eig
+from monorail_exu.linear.modes import first_order_eig, first_order_eig_massless, massless
 from monorail_exu.model.from_case import case_harmonics, model_for_case
 from monorail_exu.model.linearize import channel_matrix, input_matrices, linearize
 
@@ -59,7 +59,8 @@ class LinearSystem:
         ``H = -omega^2 L diag(1 / (i omega - lambda)) (P + i omega Pd)`` per frequency;
         ``direct``: a batched solve per frequency (the reference). ``modal`` falls back
         to ``direct`` when the modal matrix is singular or its condition number exceeds
-        :data:`MAX_CONDITION`; :attr:`method` tells which one is used.
+        :data:`MAX_CONDITION`; :attr:`method` tells which one is used. Massless
+        coordinates (tyre slip lag states) are first-order states of the modal form.
 
     Attributes
     ----------
@@ -75,6 +76,9 @@ class LinearSystem:
         M, C, K and the coordinate labels.
     B, Bd : ndarray, shape (n, n_tyres)
         Generalized force per m and per m/s of surface input.
+    BR, BdR : ndarray, shape (n, n_tyres)
+        The same per m and per m/s of each tyre's radius deviation (method 2 of the
+        wheel out-of-round).
     R : ndarray, shape (n_ch, n)
         Displacement of every channel per coordinate, m/m.
 
@@ -103,6 +107,7 @@ class LinearSystem:
         self.linear = linearize(model)
         self.M, self.C, self.K = self.linear.M, self.linear.C, self.linear.K
         self.B, self.Bd = input_matrices(model)
+        self.BR, self.BdR = input_matrices(model, radius=True)
         if channels is None:
             channels = [f"{s}_{ax}" for s in model.vehicle.sensors for ax in _AXES]
         self.channels = list(channels)
@@ -117,7 +122,11 @@ class LinearSystem:
         ``q = V_q diag(1 / (i omega - lambda)) V^-1 [0; M^-1 (B + i omega Bd)] u``.
         """
         n = self.M.shape[0]
-        lam, V, Minv = first_order_eig(self.linear)
+        z = massless(self.linear)
+        if z.size:   # slip lag states: x = (q, q' of the massive coordinates)
+            lam, V, G = first_order_eig_massless(self.linear, z)
+        else:
+            lam, V, Minv = first_order_eig(self.linear)
         try:
             Vinv = np.linalg.inv(V)
         except np.linalg.LinAlgError:
@@ -129,8 +138,9 @@ class LinearSystem:
             return
         self.lam = lam
         self.L = self.R @ V[:n]                              # (n_ch, 2n)
-        load = Vinv[:, n:] @ Minv                            # (2n, n)
+        load = Vinv @ G if z.size else Vinv[:, n:] @ Minv    # (2n, n)
         self.P0, self.P1 = load @ self.B, load @ self.Bd     # (2n, n_tyres)
+        self.P0R, self.P1R = load @ self.BR, load @ self.BdR
 
     # the vehicle -------------------------------------------------------------------------
     def rolling_circumference_m(self) -> float:
@@ -167,7 +177,7 @@ class LinearSystem:
         """
         return self.pattern_transfer(frequency_hz, np.eye(len(self.tyre_names)))
 
-    def pattern_transfer(self, frequency_hz, gains, delayed: bool = False) -> np.ndarray:
+    def pattern_transfer(self, frequency_hz, gains, delayed: bool = False, radius: bool = False) -> np.ndarray:
         """Acceleration of every channel per input pattern.
 
         Parameters
@@ -179,6 +189,8 @@ class LinearSystem:
         delayed : bool
             Multiply tyre i's input by ``exp(i omega a_i / v)``: a track feature that
             tyre i at longitudinal position a_i meets a_i / v earlier than the car centre.
+        radius : bool
+            The gains are radius deviations of the tyres (``BR``, ``BdR``), not surface inputs.
 
         Returns
         -------
@@ -189,7 +201,7 @@ class LinearSystem:
         G = np.asarray(gains)
         G = G.astype(complex if np.iscomplexobj(G) else float)
         if self.method == "direct":
-            H = self._direct(f)
+            H = self._direct(f, radius)
             if delayed:
                 H = H * self.delays(f)[:, None, :]
             return np.einsum("fct,tp->fcp", H, G)
@@ -203,8 +215,9 @@ class LinearSystem:
         else:
             pos, S = np.zeros(1), np.ones((1, n_t))
         # (2n, n_pat, n_pos) per load matrix
-        Q0 = np.einsum("rt,jt,tp->rpj", self.P0, S, G)
-        Q1 = np.einsum("rt,jt,tp->rpj", self.P1, S, G)
+        P0, P1 = (self.P0R, self.P1R) if radius else (self.P0, self.P1)
+        Q0 = np.einsum("rt,jt,tp->rpj", P0, S, G)
+        Q1 = np.einsum("rt,jt,tp->rpj", P1, S, G)
         n2, n_ch = self.lam.size, len(self.channels)
         out = np.empty((f.size, n_ch, n_p), dtype=complex)
         block = max(1, _MAX_MNK // max(n2 * n_p * pos.size, n_ch * n2 * n_p))
@@ -218,16 +231,17 @@ class LinearSystem:
             out[lo:lo + block] = (-(wb ** 2) * Y).transpose(2, 0, 1)
         return out
 
-    def _direct(self, f: np.ndarray) -> np.ndarray:
+    def _direct(self, f: np.ndarray, radius: bool = False) -> np.ndarray:
         """``-omega^2 R (-omega^2 M + i omega C + K)^-1 (B + i omega Bd)`` by batched solves,
         shape (n_f, n_ch, n_tyres)."""
         w = 2 * np.pi * f
         iw = 1j * w
-        out = np.empty((f.size, len(self.channels), self.B.shape[1]), dtype=complex)
+        B, Bd = (self.BR, self.BdR) if radius else (self.B, self.Bd)
+        out = np.empty((f.size, len(self.channels), B.shape[1]), dtype=complex)
         for lo in range(0, f.size, _DIRECT_BLOCK):
             wb, iwb = w[lo:lo + _DIRECT_BLOCK], iw[lo:lo + _DIRECT_BLOCK]
             D = -(wb ** 2)[:, None, None] * self.M + iwb[:, None, None] * self.C + self.K
-            F = self.B[None, :, :] + iwb[:, None, None] * self.Bd[None, :, :]
+            F = B[None, :, :] + iwb[:, None, None] * Bd[None, :, :]
             try:
                 q = np.linalg.solve(D, F)
             except np.linalg.LinAlgError:

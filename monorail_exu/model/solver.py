@@ -113,6 +113,8 @@ def solve(model: Model, settings: SolverSettings, end_time: float, record_start_
         lies in the run, and what to try.
     """
     ss = simulation_settings(settings, end_time)
+    if model.tyres.n_lag:   # massless lag states: M is singular; the start is static equilibrium
+        ss.timeIntegration.generalizedAlpha.computeInitialAccelerations = False
     mbs = model.mbs
     start = _time.perf_counter()
     try:
