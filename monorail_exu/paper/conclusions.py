@@ -2,43 +2,63 @@
 runout and every modelling variant that changes a verdict, from the reproduction's runs."""
 from __future__ import annotations
 
+import os
+
+from monorail_exu.config.case import Case
 from monorail_exu.paper.reading_sweeps import doubled
 from monorail_exu.paper.readings import READINGS, reading
 from monorail_exu.paper.settings import SPEEDS_KMH, Reproduction, Settings, base_case
 from monorail_exu.paper.tables import abnormal_frequency
 from monorail_exu.paper.verdicts import CONCLUSIONS, all_verdicts
-from monorail_exu.simulation.run import RunResult, simulate_run
+from monorail_exu.simulation.run import simulate_run
 
 
-def strongest_wavelengths(runs: dict[float, RunResult]) -> tuple[dict[float, float], float]:
-    """Wavelength v / f (m) of the strongest car-body floor line in 2.5-12 Hz per speed, and
-    the mean rolling circumference (m) of the runs."""
-    wl = {v: (v / 3.6) / abnormal_frequency(r.response) for v, r in runs.items()}
-    c = sum(r.rolling_circumference_m for r in runs.values()) / len(runs)
-    return wl, c
+def strongest_wavelength(case: Case, speed_kmh: float) -> tuple[float, float]:
+    """Wavelength v / f (m) of the strongest car-body floor line in 2.5-12 Hz of a time-domain
+    run, and its rolling circumference (m)."""
+    run = simulate_run(case, speed_kmh)
+    return (speed_kmh / 3.6) / abnormal_frequency(run.response), run.rolling_circumference_m
 
 
-def wavelength_runs(settings: Settings, name: str, changes: dict | None = None) -> dict[float, RunResult]:
-    """Time-domain runs of a reading (its first seed) at 6 mm, one per speed."""
-    rd = reading(name)
-    case = base_case(settings, {**rd.changes(6.0, rd.seeds[0]), **(changes or {})})
-    return {v: simulate_run(case, v) for v in SPEEDS_KMH}
+def wavelength_sets(settings: Settings, sets: dict[str, dict]) -> dict[str, tuple[dict[float, float], float]]:
+    """For each name -> dotted changes of the main case: per speed the strongest line's
+    wavelength (m) and the mean rolling circumference (m); the runs on ``settings.workers``
+    processes."""
+    from concurrent.futures import ProcessPoolExecutor
+
+    jobs = [(name, v, base_case(settings, changes)) for name, changes in sets.items() for v in SPEEDS_KMH]
+    workers = settings.workers or os.cpu_count() or 1
+    if workers == 1:
+        results = [strongest_wavelength(case, v) for _, v, case in jobs]
+    else:
+        with ProcessPoolExecutor(max_workers=workers) as pool:
+            results = list(pool.map(strongest_wavelength, [c for *_, c in jobs], [v for _, v, _ in jobs]))
+    out: dict[str, tuple[dict, float]] = {}
+    for (name, v, _), (wl, c) in zip(jobs, results):
+        wls, cs = out.setdefault(name, ({}, []))
+        wls[v] = wl
+        cs.append(c)
+    return {name: (wls, sum(cs) / len(cs)) for name, (wls, cs) in out.items()}
 
 
 def verdict_inputs(rep: Reproduction) -> dict[str, dict]:
     """Per reading (and ``<reading>+<variant>``): the W rises, the doubled-parameter ratios
-    and the strongest line's wavelengths the rules compare."""
+    and the strongest line's wavelengths (time-domain runs of the reading's first seed at
+    6 mm) the rules compare."""
     fig12 = rep.tables["fig12_readings"]
     fig14 = rep.tables["fig14_readings"]
+    sets = {rd.name: rd.changes(6.0, rd.seeds[0]) for rd in READINGS}
+    for label, data in rep.variants.items():
+        rd = reading(label.partition("+")[0])
+        sets[label] = {**rd.changes(6.0, rd.seeds[0]), **data["changes"]}
+    wavelengths = wavelength_sets(rep.settings, sets)
     out = {}
     for rd in READINGS:
-        runs = rep.oor if rd.name == "in_phase" else wavelength_runs(rep.settings, rd.name)
-        wl, c = strongest_wavelengths(runs)
+        wl, c = wavelengths[rd.name]
         out[rd.name] = {"rise": {r["speed_kmh"]: r["sperling_rise_mean"] for r in fig12 if r["reading"] == rd.name},
                         "scaling": doubled(fig14, rd.name), "wavelength_m": wl, "circumference_m": c}
     for label, data in rep.variants.items():
-        name = label.partition("+")[0]
-        wl, c = strongest_wavelengths(wavelength_runs(rep.settings, name, data["changes"]))
+        wl, c = wavelengths[label]
         out[label] = {"rise": {r["speed_kmh"]: r["sperling_rise_mean"] for r in data["fig12"]},
                       "scaling": data["scaling"], "wavelength_m": wl, "circumference_m": c}
     return out

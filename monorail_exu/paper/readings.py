@@ -74,9 +74,19 @@ class ModelVariant:
     description: str = ""
 
 
+def _relaxation(sigma_m: float) -> dict:
+    """``relaxation_length`` (m) of the driving, guide and stabilizing tyres."""
+    return {f"overrides.{tyre}.relaxation_length": sigma_m
+            for tyre in ("driving_tyre", "guide_tyre", "stabilizing_tyre")}
+
+
 MODEL_VARIANTS = (
     ModelVariant("reservoir", {"overrides.air_spring.model": "reservoir"},
                  "air spring with a surge reservoir (air_spring.model: reservoir, default reservoir parameters)"),
+    ModelVariant("relaxation_0.25m", _relaxation(0.25), "relaxation length 0.25 m of every tyre's slip forces"),
+    ModelVariant("relaxation_0.5m", _relaxation(0.5), "relaxation length 0.5 m of every tyre's slip forces"),
+    ModelVariant("radius_gain_0.3", {"overrides.driving_tyre.effective_radius_gain": 0.3},
+                 "effective rolling radius gain 0.3 (driving_tyre.effective_radius_gain)"),
 )
 #: The readings the modelling variants are evaluated under (deterministic readings:
 #: a variant's verdicts would otherwise cost a seed sweep each).
