@@ -5,8 +5,9 @@ GB 5599 sums W_i^10 over the DFT lines f_i = i / T of each rectangular segment o
 length T. A pure line that falls between two DFT lines spreads over several of them
 and, since W_i grows as A_i^0.3, the sum loses up to about 6 % of W at half a bin
 (the Dirichlet kernel's scalloping). Where v / C falls relative to the bins differs
-per speed: the 5 s bins (0.2 Hz) hold the 60 km/h line almost exactly (v / C = 5.60 Hz)
-and cut the others near half a bin, which favours 60 km/h in Table 2 and Fig. 12.
+per speed: the 5 s bins (0.2 Hz) hold the 60 km/h line almost exactly (v / C = 5.60 Hz),
+while the 40, 50 and 70 km/h lines lie a third of a bin or more from the nearest DFT line
+and lose 4-5 % of W, which favours 60 km/h in Table 2 and Fig. 12.
 """
 from __future__ import annotations
 

@@ -146,11 +146,15 @@ def readings_sections(rep: Reproduction) -> list[str]:
               f"{r['reference_sperling']:.2f} |" for r in rep.tables["sensitivity"]]
     seg = rep.tables["sperling_segments"]
     long_s = seg[0]["long_segment_s"]
+    bias = {r["speed_kmh"]: r["line_bias_5s_pct"] for r in seg}
+    best = max(bias, key=lambda v: bias[v])
+    others = [b for v, b in bias.items() if v != best]
     lines += ["", "### The picket-fence bias of GB 5599 (`sperling_segments.csv`)", "",
               "GB 5599's spectral W sums the DFT lines of each rectangular segment. A line that falls between two",
               "of them spreads over several and loses W (up to about 6 % at half a bin for a pure line; the",
               "bias column is computed with the index itself on a pure sinusoid at v/C). The 5 s bins (0.2 Hz)",
-              "hold the 60 km/h line almost exactly and cut the others by 4–5 %, which favours 60 km/h in Table 2",
+              f"hold the {best:g} km/h line best ({bias[best]:+.1f} %) and cut the others by "
+              f"{-max(others):.1f}–{-min(others):.1f} %, which favours {best:g} km/h in Table 2",
               f"and Fig. 12. W from {long_s:g} s segments beside it:", "",
               f"| speed | source | W, 5 s | bias at v/C, 5 s | W, {long_s:g} s | bias at v/C, {long_s:g} s |",
               "|---|---|---|---|---|---|"]
