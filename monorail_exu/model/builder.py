@@ -17,7 +17,7 @@ remainder (lift-off, Fiala saturation, radius deviation) of the exact contact la
 With a relaxation length the slip lag states are further (massless) coordinates of
 that element, integrated implicitly with it.
 In the linear regime the scheme is exact; beyond it the remainder lags by one step.
-This keeps Python to one vectorized call per step.
+This keeps Python to one compiled kernel call per step.
 """
 from __future__ import annotations
 
@@ -42,8 +42,8 @@ from exudyn.itemInterface import (
 )
 
 from monorail_exu.config.vehicle import Vehicle
-from monorail_exu.inputs.excitation import TyreInputs, ramp
-from monorail_exu.inputs.wheels import Harmonic, harmonic_sum
+from monorail_exu.inputs.excitation import TyreInputs
+from monorail_exu.inputs.wheels import Harmonic
 from monorail_exu.model.air_spring import add_reservoir_branches
 from monorail_exu.model.layout import (
     BOGIES,
@@ -55,6 +55,7 @@ from monorail_exu.model.layout import (
     tyre_layout,
     vertical_row,
 )
+from monorail_exu.model.step_kernel import pack_step_constants, tyre_step
 from monorail_exu.model.tyres import RollingTyreSet
 
 log = logging.getLogger(__name__)
@@ -99,6 +100,8 @@ class Model:
     last_time: float = 0.0
     progress: object = None   # callable(t) called about once per simulated second
     reservoir: dict | None = None  # node, names, branch of the air springs' reservoir branches
+    pre_step: object = None        # the pre-step function set on mbs
+    force_vector: np.ndarray | None = None  # the tyre element's force vector the pre-step last set
 
     @property
     def step(self) -> float:
@@ -176,7 +179,8 @@ def build_model(vehicle: Vehicle, speed_kmh: float, inputs: TyreInputs, harmonic
     if record_forces:
         model.normal_force = np.zeros((len(inputs.time), tyres.n))
         model.deflection = np.zeros((len(inputs.time), tyres.n))
-    mbs.SetPreStepUserFunction(_make_pre_step(model))
+    model.pre_step = _make_pre_step(model)
+    mbs.SetPreStepUserFunction(model.pre_step)
     return model
 
 
@@ -308,69 +312,39 @@ def _make_pre_step(model: Model):
     vector is Q(q*, q*', u) + K q* + C q*', so that with the implicit -K q - C q' the
     tyre forces are exact in the linear regime and their nonlinear part is off only by
     the predictor's O(h^3) error (kinks such as lift-off fall at the right time).
+
+    All of this is one call of the compiled :func:`~monorail_exu.model.step_kernel.tyre_step`
+    (the numpy law of :class:`RollingTyreSet` is its reference); Python reads the state,
+    calls it and sets the force vector.
     """
     mbs, tyres, obj = model.mbs, model.tyres, model.tyre_object
-    K, C, inputs = model.K_lin, model.C_lin, model.inputs
-    ltg = model.tyre_coordinates
-    if np.array_equal(ltg, np.arange(ltg[0], ltg[0] + len(ltg))):
-        ltg = slice(int(ltg[0]), int(ltg[0]) + len(ltg))
+    inputs = model.inputs
     sd = mbs.systemData
     set_parameter = mbs.SetObjectParameter
     n_t = len(inputs.time)
-    spin_slice = slice(6 * tyres.n_bogies, 6 * tyres.n_bogies + tyres.n_spin)
-    driving = np.flatnonzero(tyres.has_spin)
-    r_roll = tyres.r_roll[driving]
-    speed = model.speed
-    harmonics = model.harmonics if model.radius_deviation else []
-    n_driving = len(driving)
-    normal_force, deflection = model.normal_force, model.deflection
-    step = inputs.step
-    next_report = [1.0]
+    record = model.normal_force is not None
     # Q(q*) + K q* + C q*' as one product over (f_n, f_s, f_x, q*, q*')
-    force_map = np.hstack([tyres.force_matrix, K, C])
-    lag = tyres.lag
-    law = tyres.forces_and_slips if tyres.n_lag else None
-    # the state is at the end of the previous call's step, unless that step was
-    # rejected and is now retried with a smaller one (t not beyond the last call)
-    calls = {"t": 0.0, "t_state": 0.0}
-    if normal_force is not None:
+    force_map = np.hstack([tyres.force_matrix, model.K_lin, model.C_lin])
+    floats, ints = pack_step_constants(tyres, force_map, model.tyre_coordinates, inputs.step, model.ramp_s,
+                                       model.harmonics, model.radius_deviation, n_t, record)
+    table = np.ascontiguousarray(np.hstack([inputs.u, inputs.ud]))
+    recorded = np.zeros((2, n_t, tyres.n)) if record else np.zeros((2, 1, 1))
+    if record:
         zero = np.zeros(tyres.n_q)
         f_n0, _, _, delta0 = tyres.contact_forces(zero, zero, *inputs.at(0.0))
-        normal_force[0], deflection[0] = f_n0, delta0
+        recorded[0, 0], recorded[1, 0] = f_n0, delta0
+        model.normal_force, model.deflection = recorded[0], recorded[1]
+    force = np.zeros(tyres.n_q)
+    model.force_vector = force
+    # the state is at the end of the previous call's step, unless that step was
+    # rejected and is now retried with a smaller one (t not beyond the last call)
+    clock = np.zeros(2)
+    next_report = [1.0]
 
     def pre_step(mbs_, t):
-        t_n = calls["t"] if t > calls["t"] else calls["t_state"]
-        calls["t"], calls["t_state"] = t, t_n
-        h = t - t_n
-        q = sd.GetODE2Coordinates()[ltg]
-        qd = sd.GetODE2Coordinates_t()[ltg]
-        qdd = sd.GetODE2Coordinates_tt()[ltg]
-        q = q + h * qd + (0.5 * h * h) * qdd
-        qd = qd + h * qdd
-        u, ud = inputs.at(t)
-        if harmonics:
-            w, wd = ramp(np.array([t]), model.ramp_s)
-            psid = qd[spin_slice]
-            r, rt = harmonic_sum(harmonics, n_driving, speed * t / r_roll + q[spin_slice])
-            dR = np.zeros(tyres.n)
-            dRd = np.zeros(tyres.n)
-            dR[driving] = w[0] * r
-            dRd[driving] = wd[0] * r + w[0] * rt * (speed / r_roll + psid)
-        else:
-            dR = dRd = None
-        if law is None:
-            f_n, f_s, f_x, delta = tyres.contact_forces(q, qd, u, ud, dR, dRd)
-            set_parameter(obj, "forceVector", force_map @ np.concatenate((f_n, f_s, f_x, q, qd)))
-        else:   # the lag states' exact law is linear; what K q + C q' leaves is its input part
-            f_n, f_s, f_x, delta, tan_a, kappa = law(q, qd, u, ud, dR, dRd)
-            force = force_map @ np.concatenate((f_n, f_s, f_x, q, qd))
-            force[lag] += tyres.lag_forces(q, qd, tan_a, kappa)
-            set_parameter(obj, "forceVector", force)
-        if normal_force is not None:
-            i = int(round(t / step))
-            if 0 <= i < n_t:
-                normal_force[i] = f_n
-                deflection[i] = delta
+        tyre_step(sd.GetODE2Coordinates(), sd.GetODE2Coordinates_t(), sd.GetODE2Coordinates_tt(), t, clock,
+                  floats, ints, table, force, recorded)
+        set_parameter(obj, "forceVector", force)
         model.last_time = t
         if t >= next_report[0] and model.progress is not None:
             next_report[0] += 1.0

@@ -1,0 +1,264 @@
+"""The tyre element's once-per-step work as one compiled (numba) kernel.
+
+:func:`tyre_step` does in one call what the model's pre-step needs each step (see
+:func:`monorail_exu.model.builder._make_pre_step`): the Taylor predictor of the
+end-of-step state, the look-up of the tabulated surface inputs, method 2's radius
+deviation on the spin angle, the whole contact law of
+:meth:`monorail_exu.model.tyres.RollingTyreSet.forces_and_slips` (lift-off, Fiala
+saturation, effective radius gain, the lagged slips and the lag states' rows), the map
+to the element's force vector and the recording of normal force and deflection. The
+numpy law in :mod:`monorail_exu.model.tyres` is the reference implementation; the
+kernel follows it operation by operation.
+
+The constants travel as two packed arrays (floats and integers, :func:`pack_step_constants`):
+unboxing an argument is most of a small kernel's call cost. Sections of the packed
+arrays are addressed by the offsets stored at the head of the integer array.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from monorail_exu.model.jit import njit
+
+# integer header: sizes and flags, then offsets of the sections
+(N, ND, NQ, NLAG, NLAT, NT, NH, RADIUS_DEV, GAIN, RECORD, SPIN0, LAG0,
+ I_LTG, I_DRIVING, I_LAT, I_LON, I_HTYRE,
+ F_RATES, F_DISP, F_MAP, F_TYRE, F_DRIVE, F_LAG, F_HARM, HEADER) = range(25)
+# float header: scalars
+SPEED, STEP, RAMP = range(3)
+# per-tyre rows of the F_TYRE section (each n long)
+DELTA0, K, C, U_MAX, DU, THIRD_C_ALPHA, TYRE_ROWS = range(7)
+# per-driving-tyre rows of the F_DRIVE section (each nd long)
+V_OVER_R, SAFE_C_SLIP, HAS_SLIP, GAIN_D, R_ROLL, DRIVE_ROWS = range(6)
+
+
+def pack_step_constants(tyres, force_map, ltg, step, ramp_s, harmonics, radius_deviation, n_t, record):
+    """The kernel's constants as one float and one integer array.
+
+    Parameters
+    ----------
+    tyres : RollingTyreSet
+    force_map : ndarray, shape (n_q, 2 n + n_driving + 2 n_q)
+        Force vector per (f_n, f_s, f_x, q*, q*'): the tyre forces' generalized forces and K, C.
+    ltg : ndarray of int
+        The element's coordinates among the system's ODE2 coordinates.
+    step : float
+        Step of the input tables, s.
+    ramp_s : float
+        Fade-in of the radius deviation, s.
+    harmonics : list of Harmonic
+        Out-of-round applied as radius deviation (used if ``radius_deviation``).
+    n_t : int
+        Rows of the input tables.
+    record : bool
+        Whether the kernel records normal force and deflection.
+
+    Returns
+    -------
+    floats : ndarray of float64
+    ints : ndarray of int64
+    """
+    n, nq = tyres.n, tyres.n_q
+    d = tyres.driving
+    nd = len(d)
+    gain = np.array([x.effective_radius_gain for x in tyres.tyres])[d] if nd else np.zeros(0)
+    per_tyre = np.vstack([tyres.delta0, tyres.k, tyres.c, tyres.u_max, tyres._du, tyres._third_c_alpha])
+    per_driving = np.vstack([tyres._v_over_r, tyres._safe_c_slip, tyres._has_slip, gain, tyres.r_roll[d]])
+    per_lag = np.concatenate([tyres._lag_sigma, tyres._lag_scale])
+    used = list(harmonics) if radius_deviation else []
+    harm = np.array([[h.order, h.amplitude, h.phase] for h in used], dtype=float).reshape(-1, 3)
+    float_sections = [np.array([tyres.speed, step, ramp_s]), tyres._rates, tyres._displacements, force_map,
+                      per_tyre, per_driving, per_lag, harm]
+    int_sections = [np.asarray(ltg, dtype=np.int64), d, tyres.lag_lat, tyres._lon_in_d,
+                    np.array([h.tyre for h in used], dtype=np.int64)]
+    ints = np.zeros(HEADER, dtype=np.int64)
+    ints[[N, ND, NQ, NLAG, NLAT, NT, NH]] = n, nd, nq, tyres.n_lag, len(tyres.lag_lat), n_t, len(used)
+    ints[[RADIUS_DEV, GAIN, RECORD]] = bool(used), not np.all(gain == 1.0), record
+    ints[SPIN0], ints[LAG0] = 6 * tyres.n_bogies, tyres.lag.start
+    floats = []
+    at = 0
+    for key, part in zip((None, F_RATES, F_DISP, F_MAP, F_TYRE, F_DRIVE, F_LAG, F_HARM), float_sections):
+        if key is not None:
+            ints[key] = at
+        floats.append(np.ravel(part))
+        at += part.size
+    int_parts = [ints]
+    at = HEADER
+    for key, part in zip((I_LTG, I_DRIVING, I_LAT, I_LON, I_HTYRE), int_sections):
+        ints[key] = at
+        int_parts.append(np.asarray(part, dtype=np.int64).ravel())
+        at += part.size
+    return np.concatenate(floats).astype(np.float64), np.concatenate(int_parts)
+
+
+@njit(cache=True)
+def _matvec(fc, at, rows, cols, x, out):
+    """out = A x with A stored row-major in fc[at:at + rows cols]."""
+    for r in range(rows):
+        s = 0.0
+        base = at + r * cols
+        for j in range(cols):
+            s += fc[base + j] * x[j]
+        out[r] = s
+
+
+@njit(cache=True)
+def _sign(x):
+    if x > 0.0:
+        return 1.0
+    if x < 0.0:
+        return -1.0
+    return 0.0
+
+
+@njit(cache=True)
+def tyre_step(q_all, qd_all, qdd_all, t, clock, fc, ic, table, force, record):
+    """One step's tyre work: set ``force`` (the element's force vector) for the step ending at ``t``.
+
+    Parameters
+    ----------
+    q_all, qd_all, qdd_all : ndarray
+        The system's ODE2 coordinates, velocities and accelerations at the start of the step.
+    t : float
+        End of the step, s (Exudyn's pre-step time).
+    clock : ndarray, shape (2,)
+        Time of the last call and the time of the state then, s; updated here (a retried,
+        smaller step comes with t not beyond the last call's).
+    fc, ic : ndarray
+        Packed constants (:func:`pack_step_constants`).
+    table : ndarray, shape (n_t, 2 n)
+        Surface displacement (m) and its rate (m/s) along each tyre's normal on the step grid.
+    force : ndarray, shape (n_q,)
+        Output: Q(q*, q*', u) + K q* + C q*' (N, N m).
+    record : ndarray, shape (2, n_t, n)
+        Output, if recording: normal force (N) and deflection (m) at each grid time.
+    """
+    n, nd, nq, n_lag, n_lat = ic[N], ic[ND], ic[NQ], ic[NLAG], ic[NLAT]
+    speed, step = fc[SPEED], fc[STEP]
+    t_n = clock[0] if t > clock[0] else clock[1]
+    clock[0], clock[1] = t, t_n
+    h = t - t_n
+    # Taylor predictor of the end-of-step state
+    x = np.empty(2 * n + nd + 2 * nq)   # (f_n, f_s, f_x, q*, q*') for the force map
+    q = x[2 * n + nd:2 * n + nd + nq]
+    qd = x[2 * n + nd + nq:]
+    hh = 0.5 * h * h
+    for j in range(nq):
+        g = ic[ic[I_LTG] + j]
+        q[j] = q_all[g] + h * qd_all[g] + hh * qdd_all[g]
+        qd[j] = qd_all[g] + h * qdd_all[g]
+    # surface inputs at t: exact on the grid, linear between grid points
+    u = np.empty(n)
+    ud = np.empty(n)
+    s = t / step
+    i = int(np.rint(s))
+    last = ic[NT] - 1
+    if abs(s - i) < 1e-6:
+        i = min(max(i, 0), last)
+        for k in range(n):
+            u[k] = table[i, k]
+            ud[k] = table[i, n + k]
+    else:
+        i0 = min(max(int(math.floor(s)), 0), last - 1)
+        w = min(max(s - i0, 0.0), 1.0)
+        for k in range(n):
+            u[k] = (1 - w) * table[i0, k] + w * table[i0 + 1, k]
+            ud[k] = (1 - w) * table[i0, n + k] + w * table[i0 + 1, n + k]
+    fd = ic[F_DRIVE]
+    drv = ic[I_DRIVING]
+    # method 2: the radius deviation at the spin angle, faded in
+    dR = np.zeros(n)
+    dRd = np.zeros(n)
+    if ic[RADIUS_DEV]:
+        duration = fc[RAMP]
+        w, wd = 1.0, 0.0
+        if duration > 0:
+            tau = min(max(t / duration, 0.0), 1.0)
+            w = 0.5 * (1.0 - math.cos(math.pi * tau))
+            wd = 0.5 * math.pi / duration * math.sin(math.pi * tau) if 0 < t < duration else 0.0
+        r = np.zeros(nd)
+        rt = np.zeros(nd)
+        for m in range(ic[NH]):
+            j = ic[ic[I_HTYRE] + m]
+            order, amplitude, phase = fc[ic[F_HARM] + 3 * m], fc[ic[F_HARM] + 3 * m + 1], fc[ic[F_HARM] + 3 * m + 2]
+            arg = order * (speed * t / fc[fd + R_ROLL * nd + j] + q[ic[SPIN0] + j]) + phase
+            r[j] += amplitude * math.cos(arg)
+            rt[j] -= amplitude * order * math.sin(arg)
+        for j in range(nd):
+            r_roll = fc[fd + R_ROLL * nd + j]
+            dR[ic[drv + j]] = w * r[j]
+            dRd[ic[drv + j]] = wd * r[j] + w * rt[j] * (speed / r_roll + qd[ic[SPIN0] + j])
+    # kinematics: rates (normal, slip axis / v, rolling slip, spin) and displacements
+    rates = np.empty(2 * n + 2 * nd)
+    disp = np.empty(2 * n)
+    _matvec(fc, ic[F_RATES], 2 * n + 2 * nd, nq, qd, rates)
+    _matvec(fc, ic[F_DISP], 2 * n, nq, q, disp)
+    ft = ic[F_TYRE]
+    f_n = x[:n]
+    f_s = x[n:2 * n]
+    f_x = x[2 * n:2 * n + nd]
+    delta = np.empty(n)
+    for k in range(n):
+        dk = fc[ft + DELTA0 * n + k] + u[k] - disp[k]
+        ddk = ud[k] - rates[k]
+        if ic[RADIUS_DEV]:
+            dk = dk + dR[k]
+            ddk = ddk + dRd[k]
+        fk = fc[ft + K * n + k] * dk
+        fk += fc[ft + C * n + k] * ddk
+        f_n[k] = 0.0 if (fk < 0.0 or dk <= 0.0) else fk
+        delta[k] = dk
+    # slips: instantaneous (tan_a0, kappa0) and those entering the law (lagged where sigma > 0)
+    tan_a0 = np.empty(n)
+    for k in range(n):
+        tan_a0[k] = rates[n + k] + disp[n + k]
+    kappa0 = np.empty(nd)
+    for j in range(nd):
+        dj = ic[drv + j]
+        radius = disp[dj] - u[dj]
+        if ic[GAIN]:
+            radius = fc[fd + GAIN_D * nd + j] * radius
+            if ic[RADIUS_DEV]:
+                radius += (1.0 - fc[fd + GAIN_D * nd + j]) * dR[dj]
+        v_sx = rates[2 * n + j] - (fc[fd + V_OVER_R * nd + j] + rates[2 * n + nd + j]) * radius
+        kappa0[j] = v_sx * (-1.0 / speed)
+    tan_a = tan_a0.copy()
+    kappa = kappa0.copy()
+    fl = ic[F_LAG]
+    for m in range(n_lag):
+        e = q[ic[LAG0] + m] / fc[fl + m]
+        if m < n_lat:
+            tan_a[ic[ic[I_LAT] + m]] = e
+        else:
+            kappa[ic[ic[I_LON] + m - n_lat]] = e
+    slip = np.empty(n)
+    for k in range(n):
+        slip[k] = tan_a[k] * tan_a[k]
+    for j in range(nd):
+        slip[ic[drv + j]] += kappa[j] * kappa[j]
+    uf = np.empty(n)
+    for k in range(n):
+        sl = min(math.sqrt(slip[k]), 1.0)
+        uf[k] = f_n[k] * (fc[ft + U_MAX * n + k] - fc[ft + DU * n + k] * sl)
+        y = 1.0 - min(fc[ft + THIRD_C_ALPHA * n + k] * abs(tan_a[k]) / (uf[k] + 1e-30), 1.0)
+        f_s[k] = -uf[k] * (1.0 - y * y * y) * _sign(tan_a[k])
+    for j in range(nd):
+        ufd = uf[ic[drv + j]]
+        r = 2.0 * fc[fd + SAFE_C_SLIP * nd + j] * abs(kappa[j]) / (ufd + 1e-30)
+        g = 1.0 - 0.5 / r if r >= 1.0 else 0.5 * r
+        f_x[j] = _sign(kappa[j]) * ufd * g * fc[fd + HAS_SLIP * nd + j]
+    # force vector, then the lag rows' input part: C / sigma (v slip - e' - (v / sigma) e)
+    _matvec(fc, ic[F_MAP], nq, 2 * n + nd + 2 * nq, x, force)
+    for m in range(n_lag):
+        c = ic[LAG0] + m
+        sl = tan_a0[ic[ic[I_LAT] + m]] if m < n_lat else kappa0[ic[ic[I_LON] + m - n_lat]]
+        sigma = fc[fl + m]
+        force[c] += fc[fl + n_lag + m] * (speed * sl - qd[c] - (speed / sigma) * q[c])
+    if ic[RECORD]:
+        i = int(np.rint(t / step))
+        if 0 <= i < ic[NT]:
+            for k in range(n):
+                record[0, i, k] = f_n[k]
+                record[1, i, k] = delta[k]
