@@ -1,0 +1,116 @@
+"""The compiled per-step kernel against the numpy contact law (the reference implementation):
+the same force vector and recorded normal force and deflection to 1e-10, on random states
+that include lift-off and slip saturation, with and without relaxation, method 2 and a gain."""
+import numpy as np
+import pytest
+
+from monorail_exu.config.vehicle import load_vehicle
+from monorail_exu.inputs.excitation import TyreInputs, ramp
+from monorail_exu.inputs.wheels import Harmonic, harmonic_sum
+from monorail_exu.model.layout import bogie_cogs, tyre_layout
+from monorail_exu.model.step_kernel import pack_step_constants, tyre_step
+from monorail_exu.model.tyres import RollingTyreSet
+
+V = 60 / 3.6
+STEP = 0.002
+N_T = 40
+HARMONICS = [Harmonic(0, 1, 0.006, 0.3), Harmonic(3, 2, 0.004, -1.0), Harmonic(0, 3, 0.002, 2.0)]
+
+
+def tyre_set(sigma=0.0, gain=1.0):
+    keys = {f"{k}_tyre.relaxation_length": sigma for k in ("driving", "guide", "stabilizing")} if sigma else {}
+    if gain != 1.0:
+        keys["driving_tyre.effective_radius_gain"] = gain
+    v = load_vehicle(overrides=keys or None)
+    return RollingTyreSet(tyre_layout(v), 2, bogie_cogs(v), V)
+
+
+def random_state(tyres, rng):
+    """Bogie motion of some mm and mrad, spin-rate and lag-state slips up to a few tenths."""
+    nq = tyres.n_q
+    scale = np.tile([0.005, 0.005, 0.005, 0.003, 0.003, 0.003], tyres.n_bogies)
+    spin_scale = np.full(tyres.n_spin, 0.5)
+    lag_scale = 0.5 * tyres._lag_sigma if tyres.n_lag else np.zeros(0)
+    q = rng.normal(size=nq) * np.concatenate([scale, spin_scale, lag_scale])
+    qd = rng.normal(size=nq) * np.concatenate([200 * scale, 8 * spin_scale, 3 * lag_scale])
+    qdd = rng.normal(size=nq) * np.concatenate([2000 * scale, 100 * spin_scale, 50 * lag_scale])
+    return q, qd, qdd
+
+
+def reference(tyres, K, C, q, qd, u, ud, dR, dRd):
+    law = tyres.forces_and_slips(q, qd, u, ud, dR, dRd)
+    return tyres.forces(q, qd, u, ud, dR, dRd) + K @ q + C @ qd, law[0], law[3]
+
+
+@pytest.mark.parametrize("sigma, gain, method2", [(0.0, 1.0, False), (0.0, 0.6, True), (0.25, 1.0, False),
+                                                  (0.25, 0.6, True)])
+def test_kernel_equals_numpy_law(sigma, gain, method2):
+    tyres = tyre_set(sigma, gain)
+    rng = np.random.default_rng(7)
+    K, C = tyres.linearization()
+    force_map = np.hstack([tyres.force_matrix, K, C])
+    ltg = np.arange(3, 3 + tyres.n_q)   # the element's coordinates behind three others
+    time = np.arange(N_T) * STEP
+    u_table = rng.normal(size=(N_T, tyres.n)) * 0.012
+    ud_table = rng.normal(size=(N_T, tyres.n)) * 0.3
+    inputs = TyreInputs(time, STEP, u_table, ud_table)
+    ramp_s = 0.03
+    floats, ints = pack_step_constants(tyres, force_map, ltg, STEP, ramp_s, HARMONICS, method2, N_T, True)
+    table = np.hstack([u_table, ud_table])
+    record = np.zeros((2, N_T, tyres.n))
+    force = np.zeros(tyres.n_q)
+    lifted = saturated = sliding = 0
+    for trial in range(60):
+        q, qd, qdd = random_state(tyres, rng)
+        t = float(rng.uniform(0.0, time[-1])) if trial % 2 else float(time[trial % N_T])
+        t_n = t - STEP * rng.uniform(0.2, 1.0)
+        clock = np.array([t_n, t_n])
+        pad = rng.normal(size=3)
+        tyre_step(np.concatenate([pad, q]), np.concatenate([pad, qd]), np.concatenate([pad, qdd]), t, clock,
+                  floats, ints, table, force, record)
+        h = t - t_n
+        q_p, qd_p = q + h * qd + (0.5 * h * h) * qdd, qd + h * qdd
+        u, ud = inputs.at(t)
+        dR = dRd = None
+        if method2:
+            w, wd = ramp(np.array([t]), ramp_s)
+            spin = slice(6 * tyres.n_bogies, 6 * tyres.n_bogies + tyres.n_spin)
+            r_roll = tyres.r_roll[tyres.driving]
+            r, rt = harmonic_sum(HARMONICS, tyres.n_spin, V * t / r_roll + q_p[spin])
+            dR, dRd = np.zeros(tyres.n), np.zeros(tyres.n)
+            dR[tyres.driving] = w[0] * r
+            dRd[tyres.driving] = wd[0] * r + w[0] * rt * (V / r_roll + qd_p[spin])
+        expected, f_n, delta = reference(tyres, K, C, q_p, qd_p, u, ud, dR, dRd)
+        assert np.max(np.abs(force - expected)) <= 1e-10 * np.max(np.abs(expected))
+        assert clock[0] == t and clock[1] == t_n
+        i = int(round(t / STEP))
+        np.testing.assert_allclose(record[0, i], f_n, rtol=1e-10, atol=1e-10 * f_n.max())
+        np.testing.assert_allclose(record[1, i], delta, rtol=1e-10, atol=1e-16)
+        # what the sample covers: lift-off, lateral and longitudinal saturation
+        _, f_s, f_x, *_ = tyres.forces_and_slips(q_p, qd_p, u, ud, dR, dRd)
+        lifted += np.sum(f_n == 0.0)
+        on = f_n > 0
+        saturated += np.sum(np.abs(f_s[on]) >= 0.999 * f_n[on] * tyres.u_min[on])
+        sliding += np.sum(np.abs(f_x) >= 0.999 * f_n[tyres.driving] * tyres.u_min[tyres.driving])
+    assert lifted > 20 and saturated > 20 and sliding > 20
+
+
+def test_a_retried_step_restarts_from_the_state_time():
+    """A rejected step is retried with t not beyond the last call's: the step runs from the
+    state's time, as in the Python pre-step before."""
+    tyres = tyre_set()
+    K, C = tyres.linearization()
+    floats, ints = pack_step_constants(tyres, np.hstack([tyres.force_matrix, K, C]), np.arange(tyres.n_q),
+                                       STEP, 0.0, [], False, N_T, False)
+    table = np.zeros((N_T, 2 * tyres.n))
+    q, qd, qdd = random_state(tyres, np.random.default_rng(3))
+    first, retried = np.zeros(tyres.n_q), np.zeros(tyres.n_q)
+    clock = np.array([0.010, 0.008])
+    tyre_step(q, qd, qdd, 0.012, clock, floats, ints, table, first, np.zeros((2, 1, 1)))   # h = 2 ms
+    tyre_step(q, qd, qdd, 0.011, clock, floats, ints, table, retried, np.zeros((2, 1, 1)))  # retry, h = 1 ms
+    h = 0.011 - 0.010
+    zero = np.zeros(tyres.n)
+    q_p, qd_p = q + h * qd + (0.5 * h * h) * qdd, qd + h * qdd
+    expected = reference(tyres, K, C, q_p, qd_p, zero, zero, None, None)[0]
+    assert np.max(np.abs(retried - expected)) <= 1e-10 * np.max(np.abs(expected))
+    assert not np.allclose(first, retried)
