@@ -132,7 +132,7 @@ def main() -> None:
     args = p.parse_args()
     case = load_case(ROOT / "cases" / CASE_NAME, {"run.speeds_kmh": [SPEED_KMH], "run.duration_s": args.duration})
     sol = case.solver
-    settings = SolverSettings(sol.step_s, sol.spectral_radius, sol.newton)
+    settings = SolverSettings(sol.step_s, sol.spectral_radius, sol.newton, sol.newton_tolerance)
     end_time = int(round((case.run.run_in_s + args.duration + TAIL_S) / sol.step_s)) * sol.step_s
     n_steps = end_time / sol.step_s
 

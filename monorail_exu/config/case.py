@@ -130,6 +130,9 @@ class SolverSection(Strict):
     spectral_radius: Annotated[float, Field(ge=0.0, le=1.0)] = Field(
         0.9, description="rho_infinity of generalized-alpha")
     newton: Literal["modified", "full"] = "modified"
+    newton_tolerance: Positive = Field(
+        1e-8, description="relative tolerance of Newton's residual in each step (Exudyn's "
+                          "timeIntegration.newton.relativeTolerance), dimensionless")
 
 
 class OutputSection(Strict):

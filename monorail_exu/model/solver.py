@@ -30,11 +30,15 @@ class SolverSettings:
         Numerical damping rho_infinity of generalized-alpha (1: none).
     newton : str
         ``modified`` (Jacobian kept while it converges; fast) or ``full``.
+    newton_tolerance : float
+        Relative tolerance of Newton's residual in each step (Exudyn's
+        ``newton.relativeTolerance``), dimensionless.
     """
 
     step_s: float = 0.002
     spectral_radius: float = 0.9
     newton: str = "modified"
+    newton_tolerance: float = 1e-8
 
 
 @dataclass
@@ -58,6 +62,7 @@ def simulation_settings(settings: SolverSettings, end_time: float) -> exu.Simula
     ss.timeIntegration.endTime = n * settings.step_s
     ss.timeIntegration.generalizedAlpha.spectralRadius = settings.spectral_radius
     ss.timeIntegration.newton.useModifiedNewton = settings.newton == "modified"
+    ss.timeIntegration.newton.relativeTolerance = settings.newton_tolerance
     ss.timeIntegration.verboseMode = 0
     ss.timeIntegration.adaptiveStep = True
     ss.solution.file.write = False

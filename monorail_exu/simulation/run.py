@@ -150,7 +150,7 @@ def simulate_run(case: Case, speed_kmh: float, progress=None) -> RunResult:
     """
     speed = speed_kmh / 3.6
     run, sol = case.run, case.solver
-    settings = SolverSettings(sol.step_s, sol.spectral_radius, sol.newton)
+    settings = SolverSettings(sol.step_s, sol.spectral_radius, sol.newton, sol.newton_tolerance)
     total = run.run_in_s + run.duration_s + TAIL_S
     n_steps = int(round(total / settings.step_s))
     model = model_for_case(case, speed_kmh, duration_s=total)
