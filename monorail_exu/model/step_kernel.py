@@ -12,7 +12,10 @@ kernel follows it operation by operation.
 
 The constants travel as two packed arrays (floats and integers, :func:`pack_step_constants`):
 unboxing an argument is most of a small kernel's call cost. Sections of the packed
-arrays are addressed by the offsets stored at the head of the integer array.
+arrays are addressed by the offsets stored at the head of the integer array. The three
+matrices (kinematics and force map) are stored sparse, row by row (compressed sparse
+rows: values among the floats, row starts and columns among the integers); skipping
+their zeros leaves every sum as it is.
 """
 from __future__ import annotations
 
@@ -24,8 +27,8 @@ from monorail_exu.model.jit import njit
 
 # integer header: sizes and flags, then offsets of the sections
 (N, ND, NQ, NLAG, NLAT, NT, NH, RADIUS_DEV, GAIN, RECORD, SPIN0, LAG0,
- I_LTG, I_DRIVING, I_LAT, I_LON, I_HTYRE,
- F_RATES, F_DISP, F_MAP, F_TYRE, F_DRIVE, F_LAG, F_HARM, HEADER) = range(25)
+ I_LTG, I_DRIVING, I_LAT, I_LON, I_HTYRE, I_RATES, I_DISP, I_MAP,
+ F_RATES, F_DISP, F_MAP, F_TYRE, F_DRIVE, F_LAG, F_HARM, HEADER) = range(28)
 # float header: scalars
 SPEED, STEP, RAMP = range(3)
 # per-tyre rows of the F_TYRE section (each n long)
@@ -69,10 +72,11 @@ def pack_step_constants(tyres, force_map, ltg, step, ramp_s, harmonics, radius_d
     per_lag = np.concatenate([tyres._lag_sigma, tyres._lag_scale])
     used = list(harmonics) if radius_deviation else []
     harm = np.array([[h.order, h.amplitude, h.phase] for h in used], dtype=float).reshape(-1, 3)
-    float_sections = [np.array([tyres.speed, step, ramp_s]), tyres._rates, tyres._displacements, force_map,
+    rates, disp, fmap = (_sparse_rows(a) for a in (tyres._rates, tyres._displacements, force_map))
+    float_sections = [np.array([tyres.speed, step, ramp_s]), rates[0], disp[0], fmap[0],
                       per_tyre, per_driving, per_lag, harm]
     int_sections = [np.asarray(ltg, dtype=np.int64), d, tyres.lag_lat, tyres._lon_in_d,
-                    np.array([h.tyre for h in used], dtype=np.int64)]
+                    np.array([h.tyre for h in used], dtype=np.int64), rates[1], disp[1], fmap[1]]
     ints = np.zeros(HEADER, dtype=np.int64)
     ints[[N, ND, NQ, NLAG, NLAT, NT, NH]] = n, nd, nq, tyres.n_lag, len(tyres.lag_lat), n_t, len(used)
     ints[[RADIUS_DEV, GAIN, RECORD]] = bool(used), not np.all(gain == 1.0), record
@@ -86,21 +90,28 @@ def pack_step_constants(tyres, force_map, ltg, step, ramp_s, harmonics, radius_d
         at += part.size
     int_parts = [ints]
     at = HEADER
-    for key, part in zip((I_LTG, I_DRIVING, I_LAT, I_LON, I_HTYRE), int_sections):
+    for key, part in zip((I_LTG, I_DRIVING, I_LAT, I_LON, I_HTYRE, I_RATES, I_DISP, I_MAP), int_sections):
         ints[key] = at
         int_parts.append(np.asarray(part, dtype=np.int64).ravel())
         at += part.size
     return np.concatenate(floats).astype(np.float64), np.concatenate(int_parts)
 
 
+def _sparse_rows(a):
+    """A matrix as (values, row starts and column indices): its nonzeros row by row, in column order."""
+    rows, cols = np.nonzero(a)
+    starts = np.searchsorted(rows, np.arange(a.shape[0] + 1))
+    return a[rows, cols], np.concatenate([starts, cols]).astype(np.int64)
+
+
 @njit(cache=True)
-def _matvec(fc, at, rows, cols, x, out):
-    """out = A x with A stored row-major in fc[at:at + rows cols]."""
+def _matvec(fc, at, ic, structure, rows, x, out):
+    """out = A x, A stored sparse: values from fc[at], row starts and columns from ic[structure]."""
+    columns = structure + rows + 1
     for r in range(rows):
         s = 0.0
-        base = at + r * cols
-        for j in range(cols):
-            s += fc[base + j] * x[j]
+        for k in range(ic[structure + r], ic[structure + r + 1]):
+            s += fc[at + k] * x[ic[columns + k]]
         out[r] = s
 
 
@@ -193,8 +204,8 @@ def tyre_step(q_all, qd_all, qdd_all, t, clock, fc, ic, table, force, record):
     # kinematics: rates (normal, slip axis / v, rolling slip, spin) and displacements
     rates = np.empty(2 * n + 2 * nd)
     disp = np.empty(2 * n)
-    _matvec(fc, ic[F_RATES], 2 * n + 2 * nd, nq, qd, rates)
-    _matvec(fc, ic[F_DISP], 2 * n, nq, q, disp)
+    _matvec(fc, ic[F_RATES], ic, ic[I_RATES], 2 * n + 2 * nd, qd, rates)
+    _matvec(fc, ic[F_DISP], ic, ic[I_DISP], 2 * n, q, disp)
     ft = ic[F_TYRE]
     f_n = x[:n]
     f_s = x[n:2 * n]
@@ -250,7 +261,7 @@ def tyre_step(q_all, qd_all, qdd_all, t, clock, fc, ic, table, force, record):
         g = 1.0 - 0.5 / r if r >= 1.0 else 0.5 * r
         f_x[j] = _sign(kappa[j]) * ufd * g * fc[fd + HAS_SLIP * nd + j]
     # force vector, then the lag rows' input part: C / sigma (v slip - e' - (v / sigma) e)
-    _matvec(fc, ic[F_MAP], nq, 2 * n + nd + 2 * nq, x, force)
+    _matvec(fc, ic[F_MAP], ic, ic[I_MAP], nq, x, force)
     for m in range(n_lag):
         c = ic[LAG0] + m
         sl = tan_a0[ic[ic[I_LAT] + m]] if m < n_lat else kappa0[ic[ic[I_LON] + m - n_lat]]
