@@ -5,6 +5,10 @@ installed package folder is read-only, the cache goes to a user cache folder,
 ``$XDG_CACHE_HOME/monorail-exu/numba`` (default ``~/.cache/monorail-exu/numba``), unless
 ``NUMBA_CACHE_DIR`` is set already. Import numba from here, not directly, so that this
 is settled before anything compiles.
+
+A process compiles (or loads from the cache) each kernel at its first call, once: a
+study's workers, which run many tasks each, pay it once per worker. Measured on a
+2-core machine: about 3-4 s with an empty cache, 0.2-0.3 s from the cache.
 """
 from __future__ import annotations
 
