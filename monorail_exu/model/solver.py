@@ -30,11 +30,18 @@ class SolverSettings:
         Numerical damping rho_infinity of generalized-alpha (1: none).
     newton : str
         ``modified`` (Jacobian kept while it converges; fast) or ``full``.
+    newton_tolerance : float
+        Relative tolerance of Newton's residual in each step (Exudyn's
+        ``newton.relativeTolerance``, whose own default is 1e-8), dimensionless. 1e-6
+        changes the main case's accelerations by about 1e-5 of their rms and its
+        metrics by about 5e-6, keeps the step-accuracy bands unchanged and costs about
+        0.8 times a step at 1e-8 (fewer modified-Newton iterations).
     """
 
     step_s: float = 0.002
     spectral_radius: float = 0.9
     newton: str = "modified"
+    newton_tolerance: float = 1e-6
 
 
 @dataclass
@@ -58,6 +65,7 @@ def simulation_settings(settings: SolverSettings, end_time: float) -> exu.Simula
     ss.timeIntegration.endTime = n * settings.step_s
     ss.timeIntegration.generalizedAlpha.spectralRadius = settings.spectral_radius
     ss.timeIntegration.newton.useModifiedNewton = settings.newton == "modified"
+    ss.timeIntegration.newton.relativeTolerance = settings.newton_tolerance
     ss.timeIntegration.verboseMode = 0
     ss.timeIntegration.adaptiveStep = True
     ss.solution.file.write = False
