@@ -31,13 +31,16 @@ theta^2 |r| < 0.1 mm). The constitutive laws above are evaluated exactly.
 
 The element gives its exact generalized forces :meth:`RollingTyreSet.forces` and its
 linearization about static equilibrium (stiffness and damping matrices), which the
-model integrates implicitly; only the nonlinear remainder is applied per step.
+model integrates implicitly; only the nonlinear remainder is applied per step. The
+Jacobians are analytic (:mod:`monorail_exu.model.tyre_jacobians`).
 """
 from __future__ import annotations
 
 from dataclasses import dataclass, field
 
 import numpy as np
+
+from monorail_exu.model.tyre_jacobians import input_jacobians, tangent_stiffness_damping
 
 KINDS = ("driving", "guide", "stabilizing")
 
@@ -278,34 +281,22 @@ class RollingTyreSet:
             out[self.lag] += self.lag_forces(q, qd, tan_a, kappa)
         return out
 
-    def linearization(self, eps: float = 1e-7):
+    def linearization(self):
         """Stiffness and damping matrices about static equilibrium (q = 0, no input).
 
-        Central differences of :meth:`forces` (which is linear there up to second-order
-        slip terms), so the linear model is derived from the one force element.
+        The analytic Jacobians of the contact law
+        (:func:`~monorail_exu.model.tyre_jacobians.tangent_stiffness_damping`).
 
         Returns
         -------
         K, C : ndarray, shape (n_q, n_q)
             ``Q(q, qd) ~ Q0 - K q - C qd``.
         """
-        nq = self.n_q
-        z = np.zeros(nq)
-        zu = np.zeros(self.n)
-        K = np.zeros((nq, nq))
-        C = np.zeros((nq, nq))
-        # a lag state e enters the law as the slip e / sigma: the same small slip per step
-        step = np.full(nq, eps)
-        step[self.lag] *= self._lag_sigma
-        for j in range(nq):
-            e = np.zeros(nq)
-            e[j] = step[j]
-            K[:, j] = -(self.forces(e, z, zu, zu) - self.forces(-e, z, zu, zu)) / (2 * step[j])
-            C[:, j] = -(self.forces(z, e, zu, zu) - self.forces(z, -e, zu, zu)) / (2 * step[j])
-        return K, C
+        return tangent_stiffness_damping(self)
 
     def input_matrices(self, radius: bool = False):
-        """Generalized force per unit input and input rate, (n_q, n) each.
+        """Generalized force per unit input and input rate, (n_q, n) each, about static
+        equilibrium (:func:`~monorail_exu.model.tyre_jacobians.input_jacobians`).
 
         Parameters
         ----------
@@ -314,18 +305,4 @@ class RollingTyreSet:
             True: each tyre's radius deviation dR and its rate (m, m/s), which deflects
             the tyre as a surface input does but also lengthens its hub-to-contact distance.
         """
-        z = np.zeros(self.n_q)
-        zu = np.zeros(self.n)
-        eps = 1e-7
-        B = np.zeros((self.n_q, self.n))
-        Bd = np.zeros((self.n_q, self.n))
-
-        def force(x, xd):
-            return self.forces(z, z, zu, zu, x, xd) if radius else self.forces(z, z, x, xd)
-
-        for i in range(self.n):
-            e = np.zeros(self.n)
-            e[i] = eps
-            B[:, i] = (force(e, zu) - force(-e, zu)) / (2 * eps)
-            Bd[:, i] = (force(zu, e) - force(zu, -e)) / (2 * eps)
-        return B, Bd
+        return input_jacobians(self, radius)
