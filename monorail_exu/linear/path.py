@@ -34,6 +34,7 @@ index from the line statistics: :mod:`monorail_exu.analysis.sperling_expectation
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import lru_cache
 
 import numpy as np
 
@@ -348,9 +349,16 @@ def _random_line_ms(grid: _Grid, psd: np.ndarray, k: np.ndarray) -> np.ndarray:
     half = 0.5 * psd * grid.weight[None, :]
     np.add.at(two_sided, (slice(None), grid.index % size), half)
     np.add.at(two_sided, (slice(None), (-grid.index) % size), half)
-    kernel = _fejer(np.arange(size) / grid.m, grid.n_seg)
-    conv = np.fft.irfft(np.fft.rfft(two_sided, axis=1) * np.fft.rfft(kernel)[None, :], n=size, axis=1)
+    conv = np.fft.irfft(np.fft.rfft(two_sided, axis=1) * _fejer_spectrum(grid.m, grid.n_seg)[None, :], n=size, axis=1)
     return 4.0 * np.maximum(conv[:, k * grid.m], 0.0)
+
+
+@lru_cache(maxsize=8)
+def _fejer_spectrum(m: int, n_seg: int) -> np.ndarray:
+    """rfft of Fejer's kernel on the grid of ``m n_seg`` points (``m`` per DFT bin), read-only."""
+    out = np.fft.rfft(_fejer(np.arange(m * n_seg) / m, n_seg))
+    out.flags.writeable = False
+    return out
 
 
 def _deterministic_line_amplitude(lines_f: np.ndarray, amplitudes: np.ndarray, f_k: np.ndarray,

@@ -216,19 +216,19 @@ class LinearSystem:
             pos, S = np.zeros(1), np.ones((1, n_t))
         # (2n, n_pat, n_pos) per load matrix
         P0, P1 = (self.P0R, self.P1R) if radius else (self.P0, self.P1)
-        Q0 = np.einsum("rt,jt,tp->rpj", P0, S, G)
-        Q1 = np.einsum("rt,jt,tp->rpj", P1, S, G)
         n2, n_ch = self.lam.size, len(self.channels)
+        # one matrix product per block, not one per mode: (2n n_pat, n_pos)
+        Q0 = np.einsum("rt,jt,tp->rpj", P0, S, G).reshape(n2 * n_p, pos.size)
+        Q1 = np.einsum("rt,jt,tp->rpj", P1, S, G).reshape(n2 * n_p, pos.size)
         out = np.empty((f.size, n_ch, n_p), dtype=complex)
         block = max(1, _MAX_MNK // max(n2 * n_p * pos.size, n_ch * n2 * n_p))
         for lo in range(0, f.size, block):
             wb = w[lo:lo + block]
             iw = 1j * wb
             E = np.exp(iw[None, :] * pos[:, None] / self.speed)                      # (n_pos, n_b)
-            Z = (Q0 @ E) + iw * (Q1 @ E)                                             # (2n, n_p, n_b)
-            Z = Z / (iw[None, None, :] - self.lam[:, None, None])
-            Y = (self.L @ Z.reshape(n2, -1)).reshape(n_ch, n_p, -1)
-            out[lo:lo + block] = (-(wb ** 2) * Y).transpose(2, 0, 1)
+            Z = ((Q0 @ E) + iw * (Q1 @ E)).reshape(n2, n_p, -1)                      # (2n, n_p, n_b)
+            Z *= (-(wb ** 2) / (iw[None, :] - self.lam[:, None]))[:, None, :]
+            out[lo:lo + block] = (self.L @ Z.reshape(n2, -1)).reshape(n_ch, n_p, -1).transpose(2, 0, 1)
         return out
 
     def _direct(self, f: np.ndarray, radius: bool = False) -> np.ndarray:
