@@ -14,6 +14,7 @@ Used by the linear path (:mod:`monorail_exu.linear.path`) and the diagnosis
 from __future__ import annotations
 
 import logging
+from functools import cached_property
 
 import numpy as np
 
@@ -21,7 +22,7 @@ from monorail_exu.config.case import Case
 from monorail_exu.inputs.wheels import Harmonic
 from monorail_exu.linear.modes import first_order_eig, first_order_eig_massless, massless
 from monorail_exu.model.from_case import case_harmonics, model_for_case
-from monorail_exu.model.linearize import channel_matrix, input_matrices, linearize
+from monorail_exu.model.linearize import channel_matrix, input_matrices, linearize, tyre_input_matrices
 
 log = logging.getLogger(__name__)
 
@@ -107,7 +108,7 @@ class LinearSystem:
         self.linear = linearize(model)
         self.M, self.C, self.K = self.linear.M, self.linear.C, self.linear.K
         self.B, self.Bd = input_matrices(model)
-        self.BR, self.BdR = input_matrices(model, radius=True)
+        self._tyres, self._tyre_coordinates = tyres, model.tyre_coordinates   # for BR, BdR on demand
         if channels is None:
             channels = [f"{s}_{ax}" for s in model.vehicle.sensors for ax in _AXES]
         self.channels = list(channels)
@@ -139,8 +140,26 @@ class LinearSystem:
         self.lam = lam
         self.L = self.R @ V[:n]                              # (n_ch, 2n)
         load = Vinv @ G if z.size else Vinv[:, n:] @ Minv    # (2n, n)
+        self._load = load
         self.P0, self.P1 = load @ self.B, load @ self.Bd     # (2n, n_tyres)
-        self.P0R, self.P1R = load @ self.BR, load @ self.BdR
+
+    @cached_property
+    def _radius_inputs(self) -> tuple[np.ndarray, np.ndarray]:
+        return tyre_input_matrices(self._tyres, self._tyre_coordinates, self.M.shape[0], radius=True)
+
+    @property
+    def BR(self) -> np.ndarray:
+        """Generalized force per m of each tyre's radius deviation (computed on first use)."""
+        return self._radius_inputs[0]
+
+    @property
+    def BdR(self) -> np.ndarray:
+        """Generalized force per m/s of each tyre's radius deviation rate."""
+        return self._radius_inputs[1]
+
+    @cached_property
+    def _radius_loads(self) -> tuple[np.ndarray, np.ndarray]:
+        return self._load @ self.BR, self._load @ self.BdR
 
     # the vehicle -------------------------------------------------------------------------
     def rolling_circumference_m(self) -> float:
@@ -215,7 +234,7 @@ class LinearSystem:
         else:
             pos, S = np.zeros(1), np.ones((1, n_t))
         # (2n, n_pat, n_pos) per load matrix
-        P0, P1 = (self.P0R, self.P1R) if radius else (self.P0, self.P1)
+        P0, P1 = self._radius_loads if radius else (self.P0, self.P1)
         n2, n_ch = self.lam.size, len(self.channels)
         # one matrix product per block, not one per mode: (2n n_pat, n_pos)
         Q0 = np.einsum("rt,jt,tp->rpj", P0, S, G).reshape(n2 * n_p, pos.size)

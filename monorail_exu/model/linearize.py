@@ -93,12 +93,16 @@ def input_matrices(model: Model, radius: bool = False) -> tuple[np.ndarray, np.n
         outward normal (tyre order of ``model.tyres.names``), linearized about static
         equilibrium: M q'' + C q' + K q = B u + Bd u'.
     """
-    n = model.mbs.systemData.ODE2Size()
-    b, bd = model.tyres.input_matrices(radius)
-    B = np.zeros((n, model.tyres.n))
-    Bd = np.zeros((n, model.tyres.n))
-    B[model.tyre_coordinates] = b
-    Bd[model.tyre_coordinates] = bd
+    return tyre_input_matrices(model.tyres, model.tyre_coordinates, model.mbs.systemData.ODE2Size(), radius)
+
+
+def tyre_input_matrices(tyres, coordinates, n: int, radius: bool = False) -> tuple[np.ndarray, np.ndarray]:
+    """:func:`input_matrices` from the tyre set, its system coordinates and the system size n."""
+    b, bd = tyres.input_matrices(radius)
+    B = np.zeros((n, tyres.n))
+    Bd = np.zeros((n, tyres.n))
+    B[coordinates] = b
+    Bd[coordinates] = bd
     return B, Bd
 
 
