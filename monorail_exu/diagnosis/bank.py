@@ -14,7 +14,7 @@ from collections import OrderedDict
 
 import numpy as np
 
-from monorail_exu.config.case import Case
+from monorail_exu.config.case import Case, split_vehicle_key
 from monorail_exu.config.schema import validate_model
 from monorail_exu.config.vehicle import Vehicle, apply_overrides, apply_scale, vehicle_data
 from monorail_exu.diagnosis.lines import span_basis
@@ -99,7 +99,7 @@ class ModelBank:
         """A variant of the baseline; changes of vehicle keys only (``scale.``,
         ``overrides.``) revalidate the vehicle from its cached raw data instead of
         rebuilding the whole case (same result as :meth:`Case.with_overrides`)."""
-        if not all(k.startswith(("scale.", "overrides.")) for k in changes):
+        if not all(split_vehicle_key(k) for k in changes):
             return self.base_case.with_overrides(changes)
         base = self.base_case
         if self._vehicle_raw is None:
@@ -107,7 +107,7 @@ class ModelBank:
         overrides = dict(base.model.overrides)
         scale = dict(base.model.scale)
         for k, v in changes.items():
-            head, _, rest = k.partition(".")
+            head, rest = split_vehicle_key(k)
             if head == "overrides":
                 overrides[rest] = v
             else:

@@ -31,12 +31,11 @@ from monorail_exu.diagnosis.records import Record
 from monorail_exu.files.atomic import atomic_write_text
 from monorail_exu.files.results import staged_folder
 from monorail_exu.files.tables import write_columns
+from monorail_exu.linear.path import SPERLING_BAND_HZ, SPERLING_SEGMENT_S
 
 log = logging.getLogger(__name__)
 
 #: Sperling segment (GB/T 5599-2019), s, and band, Hz.
-SPERLING_SEGMENT_S = 5.0
-SPERLING_BAND_HZ = (0.5, 40.0)
 
 
 # --------------------------------------------------------------------------------------

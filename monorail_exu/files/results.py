@@ -18,9 +18,8 @@ from pathlib import Path
 
 from monorail_exu.errors import CaseError, OutputError
 from monorail_exu.files.atomic import folder_mode
-from monorail_exu.files.plain import write_json, write_yaml
 
-__all__ = ["check_file_target", "check_target", "staged_folder", "write_json", "write_yaml"]
+__all__ = ["check_file_target", "check_target", "staged_folder"]
 
 
 def check_target(out: str | os.PathLike, force: bool) -> None:

@@ -18,7 +18,8 @@ from matplotlib.figure import Figure
 
 from monorail_exu.analysis.sperling import sperling_index
 from monorail_exu.files.measurement import write_measurement
-from monorail_exu.files.results import staged_folder, write_json
+from monorail_exu.files.plain import write_json
+from monorail_exu.files.results import staged_folder
 from monorail_exu.files.tables import write_columns, write_rows
 from monorail_exu.paper.conclusions import conclusions_table, verdict_inputs
 from monorail_exu.paper.field_test import synthetic_field_test
