@@ -10,7 +10,6 @@ import argparse
 import csv
 import json
 import shutil
-import textwrap
 from pathlib import Path
 
 import pytest
@@ -20,25 +19,10 @@ import monorail_exu.studies.work as work_mod
 from monorail_exu.cli.study import add_study_parser
 from monorail_exu.errors import CaseError, SolverError
 from monorail_exu.studies import TIMING_KEYS, Study, load_study, run_study
+from tests.conftest import STUDY_BASE, TINY_STUDY, write_study
 
-ROOT = Path(__file__).resolve().parents[2]
-BASE = ROOT / "cases" / "chongqing_oor.yaml"
-
-TINY = f"""\
-format: monorail-study/1
-name: tiny
-base: {BASE}
-changes: {{run.duration_s: 10, run.run_in_s: 2}}
-speeds_kmh: [40, 60]
-one_at_a_time:
-  scale.car_body.mass: [0.8, 1.2]
-"""
-
-
-def write_study(folder: Path, text: str, name: str = "tiny.yaml") -> Path:
-    path = folder / name
-    path.write_text(textwrap.dedent(text), encoding="utf-8")
-    return path
+BASE = STUDY_BASE
+TINY = TINY_STUDY
 
 
 def physical(rows: list[dict]) -> list[dict]:
@@ -48,7 +32,7 @@ def physical(rows: list[dict]) -> list[dict]:
 
 @pytest.fixture(scope="module")
 def tiny_path(tmp_path_factory) -> Path:
-    return write_study(tmp_path_factory.mktemp("study"), TINY)
+    return write_study(tmp_path_factory.mktemp("study"), TINY, "tiny.yaml")
 
 
 @pytest.fixture(scope="module")

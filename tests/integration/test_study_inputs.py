@@ -8,9 +8,7 @@ announced. The runs here replace the simulation by a cheap stand-in
 from __future__ import annotations
 
 import csv
-import textwrap
 import time
-from pathlib import Path
 
 import pytest
 
@@ -18,25 +16,10 @@ import monorail_exu.studies.work as work_mod
 from monorail_exu.cli.main import main
 from monorail_exu.errors import CaseError
 from monorail_exu.studies import load_study, run_study
+from tests.conftest import STUDY_BASE, TINY_STUDY, write_study
 
-ROOT = Path(__file__).resolve().parents[2]
-BASE = ROOT / "cases" / "chongqing_oor.yaml"
-
-TINY = f"""\
-format: monorail-study/1
-name: tiny
-base: {BASE}
-changes: {{run.duration_s: 10, run.run_in_s: 2}}
-speeds_kmh: [40, 60]
-one_at_a_time:
-  scale.car_body.mass: [0.8, 1.2]
-"""
-
-
-def write_study(folder: Path, text: str, name: str = "study.yaml") -> Path:
-    path = folder / name
-    path.write_text(textwrap.dedent(text), encoding="utf-8")
-    return path
+BASE = STUDY_BASE
+TINY = TINY_STUDY
 
 
 def interrupt(case, speed_kmh, mode):
