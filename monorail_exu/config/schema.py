@@ -10,12 +10,11 @@ import difflib
 from pathlib import Path
 from typing import Any
 
-import yaml
 from pydantic import BaseModel, ConfigDict, ValidationError
 
 from monorail_exu.config.keys import format_key
 from monorail_exu.errors import CaseError
-from monorail_exu.files.text import DuplicateKeyError, UniqueKeyLoader, decode_utf8
+from monorail_exu.files.text import YamlProblem, decode_utf8, parse_yaml
 
 
 class Strict(BaseModel):
@@ -108,15 +107,11 @@ def read_yaml(path: str | Path) -> dict:
         raise CaseError(f"{path}: cannot read ({exc.strerror})") from None
     text = decode_utf8(data, str(path), CaseError)
     try:
-        data = yaml.load(text, Loader=UniqueKeyLoader)
-    except DuplicateKeyError as exc:
-        mark = exc.problem_mark
-        raise CaseError(f"{path}: line {mark.line + 1}, column {mark.column + 1}: {exc.problem}") from None
-    except yaml.YAMLError as exc:
-        mark = getattr(exc, "problem_mark", None)
-        where = f"line {mark.line + 1}, column {mark.column + 1}: " if mark else ""
-        problem = getattr(exc, "problem", None) or str(exc)
-        raise CaseError(f"{path}: {where}YAML syntax error: {problem}") from None
+        data = parse_yaml(text)
+    except YamlProblem as exc:
+        where = f"line {exc.line}, column {exc.column}: " if exc.line is not None else ""
+        kind = "" if exc.duplicate else "YAML syntax error: "
+        raise CaseError(f"{path}: {where}{kind}{exc.problem}") from None
     if data is None:
         data = {}
     if not isinstance(data, dict):

@@ -16,7 +16,6 @@ from pathlib import Path, PurePosixPath, PureWindowsPath
 from typing import Any
 
 import numpy as np
-import yaml
 
 from monorail_exu.errors import MeasurementError
 from monorail_exu.files.measurement_format import (
@@ -28,7 +27,7 @@ from monorail_exu.files.measurement_format import (
     has_carbody_z,
     is_number,
 )
-from monorail_exu.files.text import DuplicateKeyError, UniqueKeyLoader, decode_utf8
+from monorail_exu.files.text import YamlProblem, decode_utf8, parse_yaml
 from monorail_exu.response import Response, is_channel_name
 
 __all__ = ["read_measurement"]
@@ -59,15 +58,12 @@ def _load_manifest(folder: Path) -> dict:
         raise MeasurementError(f"{MANIFEST_NAME}: missing in folder {str(folder)!r}")
     text = _decode(path, MANIFEST_NAME)
     try:
-        raw = yaml.load(text, Loader=UniqueKeyLoader)
-    except DuplicateKeyError as exc:
-        mark = exc.problem_mark
-        raise MeasurementError(f"{MANIFEST_NAME}: line {mark.line + 1}: {exc.problem}") from None
-    except yaml.YAMLError as exc:
-        mark = getattr(exc, "problem_mark", None)
-        where = f"line {mark.line + 1}: " if mark is not None else ""
-        problem = getattr(exc, "problem", None) or str(exc).splitlines()[0]
-        raise MeasurementError(f"{MANIFEST_NAME}: {where}invalid YAML ({problem})") from None
+        raw = parse_yaml(text)
+    except YamlProblem as exc:
+        where = f"line {exc.line}: " if exc.line is not None else ""
+        if exc.duplicate:
+            raise MeasurementError(f"{MANIFEST_NAME}: {where}{exc.problem}") from None
+        raise MeasurementError(f"{MANIFEST_NAME}: {where}invalid YAML ({exc.problem.splitlines()[0]})") from None
     if not isinstance(raw, dict):
         raise MeasurementError(
             f"{MANIFEST_NAME}: top level must be a mapping with 'format' and 'runs', "

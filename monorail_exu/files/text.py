@@ -57,3 +57,32 @@ class UniqueKeyLoader(yaml.SafeLoader):
                         problem_mark=key_node.start_mark)
                 first_line[key] = key_node.start_mark.line
         return super().construct_mapping(node, deep=deep)
+
+
+class YamlProblem(Exception):
+    """Why a YAML text could not be read: where (1-based line and column, or None) and what.
+
+    ``duplicate`` tells a key given twice from a syntax error, so that each file kind
+    can word its one-line message as its format prescribes.
+    """
+
+    def __init__(self, line: int | None, column: int | None, problem: str, duplicate: bool):
+        super().__init__(problem)
+        self.line, self.column, self.problem, self.duplicate = line, column, problem, duplicate
+
+
+def parse_yaml(text: str):
+    """The data of a YAML text (safe types, no key given twice in one mapping).
+
+    Raises
+    ------
+    YamlProblem
+        On a duplicate key or a syntax error.
+    """
+    try:
+        return yaml.load(text, Loader=UniqueKeyLoader)
+    except yaml.YAMLError as exc:
+        mark = getattr(exc, "problem_mark", None)
+        line, column = (mark.line + 1, mark.column + 1) if mark is not None else (None, None)
+        problem = getattr(exc, "problem", None) or str(exc)
+        raise YamlProblem(line, column, problem, isinstance(exc, DuplicateKeyError)) from None
