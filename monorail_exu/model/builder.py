@@ -176,10 +176,7 @@ def build_model(vehicle: Vehicle, speed_kmh: float, inputs: TyreInputs, harmonic
     model = Model(SC, mbs, vehicle, speed, tyres, oT, ltg, K_lin, C_lin, inputs, sensors, spring_sensors,
                   {"carbody": nC, "bogies": bogie_nodes, "spin": nS}, bending, list(harmonics),
                   radius_deviation, ramp_s, reservoir=reservoir)
-    if record_forces:
-        model.normal_force = np.zeros((len(inputs.time), tyres.n))
-        model.deflection = np.zeros((len(inputs.time), tyres.n))
-    model.pre_step = _make_pre_step(model)
+    model.pre_step = _make_pre_step(model, record_forces)
     mbs.SetPreStepUserFunction(model.pre_step)
     return model
 
@@ -303,7 +300,7 @@ def _add_bending_mode(mbs, vehicle: Vehicle, carbody_node, bogie_nodes) -> dict:
     return {"node": node, "sensor": sensor, "shape": shape, "modal_mass": m}
 
 
-def _make_pre_step(model: Model):
+def _make_pre_step(model: Model, record: bool):
     """The once-per-step update of the tyre element's force vector.
 
     Exudyn calls the pre-step with t = t_{n+1} while the state is still at t_n. The
@@ -322,7 +319,6 @@ def _make_pre_step(model: Model):
     sd = mbs.systemData
     set_parameter = mbs.SetObjectParameter
     n_t = len(inputs.time)
-    record = model.normal_force is not None
     # Q(q*) + K q* + C q*' as one product over (f_n, f_s, f_x, q*, q*')
     force_map = np.hstack([tyres.force_matrix, model.K_lin, model.C_lin])
     floats, ints = pack_step_constants(tyres, force_map, model.tyre_coordinates, inputs.step, model.ramp_s,

@@ -32,7 +32,7 @@ def test_hub_riding_on_the_radius_slips_by_omega_dR(t):
     sd.SetODE2Coordinates(q)
     sd.SetODE2Coordinates_t(np.zeros_like(q))
     sd.SetODE2Coordinates_tt(np.zeros_like(q))
-    _make_pre_step(model)(model.mbs, t)
+    _make_pre_step(model, record=False)(model.mbs, t)
     force = np.asarray(model.mbs.GetObjectParameter(model.tyre_object, "forceVector"))
     exact = force - model.K_lin @ q[ltg]
     spin = slice(6 * tyres.n_bogies, 6 * tyres.n_bogies + tyres.n_spin)
