@@ -21,7 +21,7 @@ def is_channel_name(name: str) -> bool:
 
 @dataclass
 class Response:
-    """Acceleration time histories of one run at one constant speed.
+    """Acceleration time histories of one run, at one constant speed or at a speed that varies.
 
     Parameters
     ----------
@@ -30,13 +30,18 @@ class Response:
     channels : dict of str to ndarray
         Acceleration per channel in m/s^2, gravity removed, each of shape (n,).
     speed_kmh : float
-        Constant running speed in km/h.
+        Running speed in km/h: the constant speed, or the mean speed of a run at
+        varying speed (the mean of ``speed_samples_kmh``).
     source : str
         ``"simulation"`` or ``"measurement"`` (informative only: analysis never asks).
     name : str
         Run name, e.g. the CSV file name ``run_60kmh.csv``.
     metadata : dict
         Free-form extras (rolling circumference, start position, ...).
+    speed_samples_kmh : ndarray, shape (n,), optional
+        Running speed at every sample in km/h (> 0) for a run at varying speed (the
+        measurement format's column ``speed_kmh``); None for a run at the constant
+        ``speed_kmh``.
     """
 
     time: np.ndarray
@@ -45,6 +50,26 @@ class Response:
     source: str = "simulation"
     name: str = ""
     metadata: dict = field(default_factory=dict)
+    speed_samples_kmh: np.ndarray | None = None
+
+    @property
+    def varying_speed(self) -> bool:
+        """True for a run that carries a per-sample speed."""
+        return self.speed_samples_kmh is not None
+
+    @property
+    def mean_speed_kmh(self) -> float:
+        """Mean running speed in km/h (the constant speed of a constant-speed run)."""
+        if self.speed_samples_kmh is None:
+            return float(self.speed_kmh)
+        return float(np.mean(self.speed_samples_kmh))
+
+    @property
+    def speed_series_kmh(self) -> np.ndarray:
+        """Running speed at every sample in km/h, shape (n,) (constant for a constant-speed run)."""
+        if self.speed_samples_kmh is None:
+            return np.full(len(self.time), float(self.speed_kmh))
+        return np.asarray(self.speed_samples_kmh, dtype=np.float64)
 
     @property
     def speed(self) -> float:

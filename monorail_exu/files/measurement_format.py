@@ -1,7 +1,8 @@
 """The ``monorail-measurement/1`` format: its limits, its record, its shared rules.
 
 A measured data set is a folder holding ``manifest.yaml`` and one CSV file per run
-(one constant speed per run); the format is specified in
+(at one constant speed, or at the varying speed of its optional column
+``speed_kmh``); the format is specified in
 ``docs/measurement-format.md``. This module holds what the reader
 (:mod:`monorail_exu.files.measurement_reader`) and the writer
 (:mod:`monorail_exu.files.measurement_writer`) share: the limits, the
@@ -36,6 +37,12 @@ MIN_SAMPLE_RATE_HZ = 100.0
 #: of every step from the median step, or of every time stamp from the uniform grid.
 MAX_JITTER = 0.01
 
+#: Name of the optional per-sample speed column (km/h, > 0) of a run at varying speed.
+SPEED_COLUMN = "speed_kmh"
+#: Largest accepted relative difference between a manifest speed and the mean of the
+#: run's ``speed_kmh`` column.
+MAX_SPEED_MISMATCH = 0.05
+
 #: Relative slack on the duration and rate limits, so that e.g. exactly 1000
 #: samples at exactly 100 Hz are not rejected because of floating-point rounding.
 LIMIT_RTOL = 1e-9
@@ -69,7 +76,9 @@ class Measurement:
         One response per run, in manifest order. ``source`` is
         ``"measurement"``, ``name`` is the run's file name as written in the
         manifest (relative to ``folder``), channels are accelerations in m/s^2,
-        time in s, speed in km/h. ``metadata`` holds ``file`` (path of the CSV
+        time in s, speed in km/h (``speed_kmh`` the constant or mean speed,
+        ``speed_samples_kmh`` the per-sample speed of a run with the column
+        ``speed_kmh``, else None). ``metadata`` holds ``file`` (path of the CSV
         file, as a string) and ``start_position_m`` (track position at time 0,
         in m) when the manifest gives it.
     vehicle : str or None
@@ -88,7 +97,7 @@ class Measurement:
 
     @property
     def speeds_kmh(self) -> list[float]:
-        """Running speed of every run in km/h, in run order."""
+        """Running speed of every run in km/h, in run order (the mean speed of a run at varying speed)."""
         return [float(r.speed_kmh) for r in self.runs]
 
     def __iter__(self) -> Iterator[Response]:
@@ -216,3 +225,41 @@ def check_time(t: np.ndarray, label: str, where: Callable[[int], str]) -> tuple[
             f"{label}: {format_number(duration)} s of data, at least {MIN_DURATION_S:g} s required"
         )
     return step, rate
+
+
+def check_speed_samples(v: np.ndarray, label: str, where: Callable[[int], str]) -> float:
+    """Check a per-sample speed (column ``speed_kmh``) and return its mean in km/h.
+
+    Parameters
+    ----------
+    v : ndarray, shape (n,)
+        Speed at every sample in km/h, finite (NaN and empty cells are rejected
+        where the cells are parsed).
+    label : str
+        File name that prefixes every message.
+    where : callable
+        Maps a sample index to its location, e.g. ``lambda i: f"line {i + 2}"``.
+
+    Returns
+    -------
+    float
+        Mean speed in km/h (the time mean: the samples are uniform in time).
+
+    Raises
+    ------
+    MeasurementError
+        A sample that is not > 0.
+    """
+    bad = np.flatnonzero(~(v > 0.0))
+    if bad.size:
+        i = int(bad[0])
+        raise MeasurementError(
+            f"{label}: column {SPEED_COLUMN!r}, {where(i)}: speed must be > 0, got {format_value(v[i])}"
+        )
+    return float(np.mean(v))
+
+
+def speed_mismatch(given_kmh: float, mean_kmh: float) -> float | None:
+    """Relative difference of a given speed from a column's mean, or None when within 5 %."""
+    difference = abs(given_kmh - mean_kmh) / mean_kmh
+    return difference if difference > MAX_SPEED_MISMATCH else None

@@ -20,12 +20,17 @@ import numpy as np
 from monorail_exu.errors import MeasurementError
 from monorail_exu.files.measurement_format import (
     MANIFEST_NAME,
+    MAX_SPEED_MISMATCH,
     MEASUREMENT_FORMAT,
+    SPEED_COLUMN,
     Measurement,
+    check_speed_samples,
     check_time,
+    format_number,
     format_value,
     has_carbody_z,
     is_number,
+    speed_mismatch,
 )
 from monorail_exu.files.text import YamlProblem, decode_utf8, parse_yaml
 from monorail_exu.response import Response, is_channel_name
@@ -98,8 +103,22 @@ def _leaves_folder(file: str) -> bool:
             or ".." in posix.parts or ".." in windows.parts)
 
 
-def _parse_manifest(raw: dict) -> tuple[list[dict], str | None, str | None]:
-    """Validate the manifest; return the run entries, the vehicle and the description."""
+def _has_speed_column(path: Path) -> bool:
+    """True if the run file's header names a ``speed_kmh`` column (False if it cannot be read)."""
+    try:
+        with open(path, "rb") as fh:
+            first = fh.readline()
+        header = first.decode("utf-8-sig")
+    except (OSError, UnicodeDecodeError):
+        return False
+    return SPEED_COLUMN in (h.strip() for h in header.rstrip("\r\n").split(","))
+
+
+def _parse_manifest(raw: dict, folder: Path) -> tuple[list[dict], str | None, str | None]:
+    """Validate the manifest; return the run entries, the vehicle and the description.
+
+    A run's ``speed_kmh`` may be left out when its file has a ``speed_kmh`` column.
+    """
     if "format" not in raw:
         raise MeasurementError(
             f"{MANIFEST_NAME}: format: missing, expected {MEASUREMENT_FORMAT!r}"
@@ -149,8 +168,10 @@ def _parse_manifest(raw: dict) -> tuple[list[dict], str | None, str | None]:
                 f"{MANIFEST_NAME}: {where}.file: {file!r} is not a path inside the data-set folder "
                 "(absolute paths and '..' are refused)"
             )
-        speed = _manifest_number(entry, "speed_kmh", where, required=True)
-        if speed <= 0.0:
+        speed = _manifest_number(entry, "speed_kmh", where, required=False)
+        if speed is None and not _has_speed_column(folder / file):
+            raise MeasurementError(f"{MANIFEST_NAME}: {where}.speed_kmh: missing")
+        if speed is not None and speed <= 0.0:
             raise MeasurementError(
                 f"{MANIFEST_NAME}: {where}.speed_kmh: must be > 0, got {format_value(speed)}"
             )
@@ -236,8 +257,9 @@ def _check_ignored_cells(lines: list[str], cols: list[int], header: list[str], l
                 raise MeasurementError(f"{label}: column {header[j]!r}, line {i + 2}: {what}")
 
 
-def _read_run_file(path: Path, label: str) -> tuple[np.ndarray, dict[str, np.ndarray]]:
-    """Parse and validate one run file; return time in s and channels in m/s^2."""
+def _read_run_file(path: Path, label: str) -> tuple[np.ndarray, dict[str, np.ndarray], np.ndarray | None]:
+    """Parse and validate one run file; return time in s, channels in m/s^2 and the
+    per-sample speed in km/h (None without a ``speed_kmh`` column)."""
     text = _decode(path, label)
     cut = text.find("\n")
     header_line, body = (text, "") if cut < 0 else (text[:cut], text[cut + 1 :])
@@ -249,7 +271,7 @@ def _read_run_file(path: Path, label: str) -> tuple[np.ndarray, dict[str, np.nda
     ncol = len(header)
     seen: dict[str, int] = {}
     for j, name in enumerate(header):
-        if (name == "time" or is_channel_name(name)) and name in seen:
+        if (name in ("time", SPEED_COLUMN) or is_channel_name(name)) and name in seen:
             raise MeasurementError(
                 f"{label}: line 1, column {name!r}: duplicate column "
                 f"(fields {seen[name] + 1} and {j + 1})"
@@ -261,7 +283,7 @@ def _read_run_file(path: Path, label: str) -> tuple[np.ndarray, dict[str, np.nda
         )
     channel_cols = [j for j, name in enumerate(header) if is_channel_name(name)]
     ignored_cols = [
-        j for j, name in enumerate(header) if name != "time" and not is_channel_name(name)
+        j for j, name in enumerate(header) if name not in ("time", SPEED_COLUMN) and not is_channel_name(name)
     ]
     for j in ignored_cols:
         msg = (
@@ -280,7 +302,8 @@ def _read_run_file(path: Path, label: str) -> tuple[np.ndarray, dict[str, np.nda
     if not body:
         raise MeasurementError(f"{label}: line 2: no data rows after the header")
     nrow = body.count("\n") + 1
-    used = [seen["time"], *channel_cols]
+    speed_cols = [seen[SPEED_COLUMN]] if SPEED_COLUMN in seen else []
+    used = [seen["time"], *channel_cols, *speed_cols]
     values = None
     if not ignored_cols:
         # Fast path: the C parser checks the field count of every row itself.
@@ -310,7 +333,11 @@ def _read_run_file(path: Path, label: str) -> tuple[np.ndarray, dict[str, np.nda
     channels = {
         header[j]: np.ascontiguousarray(values[:, c + 1]) for c, j in enumerate(channel_cols)
     }
-    return t, channels
+    speed = None
+    if speed_cols:
+        speed = np.ascontiguousarray(values[:, -1])
+        check_speed_samples(speed, label, lambda i: f"line {i + 2}")
+    return t, channels, speed
 
 
 def read_measurement(folder: str | os.PathLike) -> Measurement:
@@ -327,7 +354,11 @@ def read_measurement(folder: str | os.PathLike) -> Measurement:
     Measurement
         The runs in manifest order: time in s, channels (accelerations in
         m/s^2, gravity removed) as float64 arrays, speed in km/h. Columns whose
-        names do not follow ``<body>_<place>_<axis>`` are left out.
+        names do not follow ``<body>_<place>_<axis>`` are left out. A run with a
+        column ``speed_kmh`` is at varying speed: ``Response.speed_samples_kmh``
+        holds the column and ``Response.speed_kmh`` its mean; otherwise
+        ``speed_samples_kmh`` is None and ``speed_kmh`` the manifest's constant
+        speed.
 
     Raises
     ------
@@ -336,8 +367,10 @@ def read_measurement(folder: str | os.PathLike) -> Measurement:
         the file and the line, column or manifest key: missing manifest or run
         file; missing or unknown ``format``; ``runs`` not a non-empty list; a
         ``file`` that is missing or not a string; a missing, non-numeric or
-        non-positive ``speed_kmh``; a ``time`` column that is missing,
-        non-numeric, not increasing or not uniform (jitter below 1 % of the
+        non-positive ``speed_kmh`` (it may be left out where the run file has a
+        ``speed_kmh`` column); a ``speed_kmh`` column with empty, NaN or
+        non-positive cells, or a manifest speed more than 5 % from its mean; a
+        ``time`` column that is missing, non-numeric, not increasing or not uniform (jitter below 1 % of the
         step is tolerated: either every step deviates from the median step by
         less than 1 %, or every time stamp lies within 1 % of a step from the
         least-squares uniform grid); empty, non-numeric or NaN cells; a row
@@ -359,7 +392,7 @@ def read_measurement(folder: str | os.PathLike) -> Measurement:
     if folder.name == MANIFEST_NAME and folder.is_file():
         folder = folder.parent
     raw = _load_manifest(folder)
-    entries, vehicle, description = _parse_manifest(raw)
+    entries, vehicle, description = _parse_manifest(raw, folder)
 
     runs = []
     for k, entry in enumerate(entries):
@@ -368,7 +401,20 @@ def read_measurement(folder: str | os.PathLike) -> Measurement:
         if not path.is_file():
             what = "not a file" if path.exists() else "run file missing"
             raise MeasurementError(f"{file}: {what} (listed in {MANIFEST_NAME} runs[{k}].file)")
-        t, channels = _read_run_file(path, file)
+        t, channels, speed_samples = _read_run_file(path, file)
+        speed = entry["speed_kmh"]
+        if speed_samples is not None:
+            mean = float(np.mean(speed_samples))
+            off = None if speed is None else speed_mismatch(speed, mean)
+            if off is not None:
+                raise MeasurementError(
+                    f"{MANIFEST_NAME}: runs[{k}].speed_kmh: {format_number(speed)} km/h differs from the mean "
+                    f"of column {SPEED_COLUMN!r} of {file} ({format_number(mean)} km/h) by "
+                    f"{format_number(100.0 * off)} %, at most {100.0 * MAX_SPEED_MISMATCH:g} % allowed"
+                )
+            speed = mean
+        elif speed is None:   # the header looked like it had the column, the file has not
+            raise MeasurementError(f"{MANIFEST_NAME}: runs[{k}].speed_kmh: missing")
         metadata: dict[str, Any] = {"file": str(path)}
         if entry["start_position_m"] is not None:
             metadata["start_position_m"] = entry["start_position_m"]
@@ -376,10 +422,11 @@ def read_measurement(folder: str | os.PathLike) -> Measurement:
             Response(
                 time=t,
                 channels=channels,
-                speed_kmh=entry["speed_kmh"],
+                speed_kmh=speed,
                 source="measurement",
                 name=file,
                 metadata=metadata,
+                speed_samples_kmh=speed_samples,
             )
         )
         log.debug("read %s: %d samples, %d channels", file, t.size, len(channels))

@@ -19,11 +19,16 @@ from monorail_exu.errors import MeasurementError
 from monorail_exu.files.atomic import atomic_write_text, fsync_folder
 from monorail_exu.files.measurement_format import (
     MANIFEST_NAME,
+    MAX_SPEED_MISMATCH,
     MEASUREMENT_FORMAT,
+    SPEED_COLUMN,
     channel_sort_key,
+    check_speed_samples,
     check_time,
+    format_number,
     has_carbody_z,
     is_number,
+    speed_mismatch,
 )
 from monorail_exu.files.plain import yaml_text
 from monorail_exu.files.tables import write_columns
@@ -69,8 +74,33 @@ def _run_file_names(runs: list[Response]) -> list[str]:
     return names  # type: ignore[return-value]
 
 
-def _check_response(r: Response, label: str) -> tuple[np.ndarray, np.ndarray, list[str]]:
-    """Validate a response for writing; return time, data matrix and channel order."""
+def _check_speed_samples(r: Response, t: np.ndarray, label: str) -> np.ndarray | None:
+    """Validate the per-sample speed of a run at varying speed (None for a constant speed)."""
+    if r.speed_samples_kmh is None:
+        return None
+    v = np.asarray(r.speed_samples_kmh, dtype=np.float64)
+    if v.shape != t.shape:
+        raise MeasurementError(
+            f"{label}: column {SPEED_COLUMN!r}: {v.shape} samples, time has {t.shape}"
+        )
+    bad = np.flatnonzero(~np.isfinite(v))
+    if bad.size:
+        what = "NaN" if np.isnan(v[bad[0]]) else "non-finite value"
+        raise MeasurementError(f"{label}: column {SPEED_COLUMN!r}, sample {int(bad[0])}: {what}")
+    mean = check_speed_samples(v, label, lambda i: f"sample {i}")
+    off = speed_mismatch(float(r.speed_kmh), mean)
+    if off is not None:
+        raise MeasurementError(
+            f"{label}: speed_kmh {format_number(r.speed_kmh)} km/h differs from the mean of the per-sample "
+            f"speed ({format_number(mean)} km/h) by {format_number(100.0 * off)} %, "
+            f"at most {100.0 * MAX_SPEED_MISMATCH:g} % allowed"
+        )
+    return v
+
+
+def _check_response(r: Response, label: str) -> tuple[np.ndarray, np.ndarray, list[str], np.ndarray | None]:
+    """Validate a response for writing; return time, data matrix, channel order and the
+    per-sample speed (None for a constant speed)."""
     start = r.metadata.get("start_position_m") if r.metadata else None
     if start is not None and (not is_number(start) or not math.isfinite(float(start))):
         raise MeasurementError(
@@ -104,8 +134,9 @@ def _check_response(r: Response, label: str) -> tuple[np.ndarray, np.ndarray, li
             what = "NaN" if np.isnan(x[bad[0]]) else "non-finite value"
             raise MeasurementError(f"{label}: column {name!r}, sample {int(bad[0])}: {what}")
         data[:, c] = x
+    speed = _check_speed_samples(r, t, label)
     check_time(t, label, lambda i: f"sample {i}")
-    return t, data, order
+    return t, data, order, speed
 
 
 
@@ -127,6 +158,10 @@ def write_measurement(
         channels in m/s^2 named ``<body>_<place>_<axis>`` with at least one
         ``carbody_*_z``, speed in km/h (> 0). ``metadata["start_position_m"]``
         (track position at time 0, in m) goes into the manifest when present.
+        A run at varying speed carries ``speed_samples_kmh`` (km/h at every
+        sample, > 0): it is written as the column ``speed_kmh`` and its mean as
+        the manifest's ``speed_kmh`` (``speed_kmh`` of the response must lie
+        within 5 % of that mean).
     vehicle : str, optional
         Vehicle name written to the manifest.
     description : str, optional
@@ -152,7 +187,8 @@ def write_measurement(
     File names: ``response.name`` if it ends with ``.csv``, else
     ``run_{speed_kmh:g}kmh.csv`` (``_2``, ``_3``, ... appended when two unnamed
     runs share a speed). Columns: ``time``, then the channels sorted by body
-    (carbody, bogie), place (front, centre, rear) and axis (x, y, z). Data are
+    (carbody, bogie), place (front, centre, rear) and axis (x, y, z), then
+    ``speed_kmh`` for a run at varying speed. Data and speed are
     written with 10 significant digits (relative error below 5e-10), time with
     16.
 
@@ -196,8 +232,9 @@ def write_measurement(
         manifest["vehicle"] = vehicle
     manifest.update(extra)
     manifest["runs"] = []
-    for r, name in zip(runs, names):
-        entry: dict[str, Any] = {"file": name, "speed_kmh": float(r.speed_kmh)}
+    for r, name, (_, _, _, speed) in zip(runs, names, prepared):
+        mean = float(r.speed_kmh) if speed is None else float(np.mean(speed))
+        entry: dict[str, Any] = {"file": name, "speed_kmh": mean}
         start = r.metadata.get("start_position_m") if r.metadata else None
         if start is not None:
             entry["start_position_m"] = float(start)
@@ -208,9 +245,11 @@ def write_measurement(
     manifest_path = folder / MANIFEST_NAME
     if manifest_path.exists():
         manifest_path.unlink()  # never an old manifest over a half-replaced set
-    for name, (t, data, order) in zip(names, prepared):
+    for name, (t, data, order, speed) in zip(names, prepared):
         columns = {"time": t, **{ch: data[:, c] for c, ch in enumerate(order)}}
-        write_columns(folder / name, columns, fmt=[_TIME_FMT] + [_DATA_FMT] * len(order))
+        if speed is not None:
+            columns[SPEED_COLUMN] = speed
+        write_columns(folder / name, columns, fmt=[_TIME_FMT] + [_DATA_FMT] * (len(columns) - 1))
         log.debug("wrote %s: %d samples, %d channels", name, t.size, len(order))
     atomic_write_text(manifest_path, manifest_text)
     fsync_folder(folder)
