@@ -1,4 +1,4 @@
-"""Command line: ``monorail-exu run | modes | validate | ...``; a thin layer on the orchestrators.
+"""Command line: ``monorail-exu run | modes | validate | import | ...``; a thin layer on the orchestrators.
 
 Bad input (any :class:`~monorail_exu.errors.MonorailError`) is reported as one line
 per problem (file and key path) with exit status 2 and no traceback (``--debug``
@@ -145,6 +145,7 @@ def build_parser() -> argparse.ArgumentParser:
     sc.set_defaults(func=cmd_schema)
 
     from monorail_exu.cli.diagnose import add_diagnose_parser
+    from monorail_exu.cli.import_cmd import add_import_parser
     from monorail_exu.cli.reproduce import add_reproduce_parser
     from monorail_exu.cli.study import add_study_parser
     from monorail_exu.cli.synth import add_synth_parser
@@ -153,6 +154,7 @@ def build_parser() -> argparse.ArgumentParser:
     add_diagnose_parser(sub)
     add_reproduce_parser(sub)
     add_synth_parser(sub)
+    add_import_parser(sub)
     return p
 
 
