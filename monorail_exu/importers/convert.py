@@ -15,10 +15,12 @@ jitter by more than 1 % of a step is first interpolated linearly onto a uniform 
 at its own mean rate. The result is then shifted onto the common grid by a cubic
 spline (its start rarely falls on the grid); a channel already on the grid is taken
 as it is, sample for sample. The recording is cut into the map's runs (default: one
-run, the whole span). In every run each acceleration channel's mean is subtracted
-(``remove_offset``, default on): that removes gravity and the offsets of DC-coupled
-accelerometers — and any true mean acceleration of the run, such as a traction
-force's on the x axis.
+run, the whole span). A channel whose rate changes loses FILTER_HALF_LENGTH * max(up, down)
+/ up source samples at each end (:func:`edge_s`, e.g. 0.32 s of a 100 Hz channel brought to
+200 Hz), where the filter would see its padding instead of the signal. In every run each
+acceleration channel's mean is subtracted (``remove_offset``, default on): that removes
+gravity and the offsets of DC-coupled accelerometers — and any true mean acceleration of
+the run, such as a traction force's on the x axis. The speed keeps its values.
 """
 from __future__ import annotations
 
@@ -35,7 +37,7 @@ from monorail_exu.importers.import_map import ACCELERATION_UNITS, SPEED_UNITS, I
 from monorail_exu.importers.recording import Recording
 from monorail_exu.response import Response
 
-__all__ = ["anti_alias_filter", "convert_recording", "resample_onto", "run_file_name"]
+__all__ = ["anti_alias_filter", "convert_recording", "edge_s", "resample_onto", "run_file_name"]
 
 #: Largest denominator of the rational rate change up/down of one channel.
 MAX_RATE_DENOMINATOR = 1000
@@ -95,6 +97,27 @@ def _uniform(t: np.ndarray, x: np.ndarray) -> tuple[float, float, np.ndarray]:
     return float(t[0]), step, np.interp(grid, t, x)
 
 
+def _rate_change(step: float, target: float) -> tuple[int, int]:
+    """up, down of the rate change from time step ``step`` to ``target``: the nearest ratio with a
+    denominator up to 1000 (what it misses, the spline onto the grid absorbs)."""
+    ratio = Fraction(step / target).limit_denominator(MAX_RATE_DENOMINATOR)
+    return ratio.numerator, ratio.denominator
+
+
+def edge_s(t: np.ndarray, rate: float) -> float:
+    """Time at either end of a channel that a rate change to ``rate`` spoils, s.
+
+    The filter of :func:`anti_alias_filter` reaches FILTER_HALF_LENGTH * max(up, down) / up
+    source samples to each side; at the ends it sees the padding instead of the signal. Zero
+    for a channel that keeps its rate.
+    """
+    step = float(t[-1] - t[0]) / (t.size - 1)
+    up, down = _rate_change(step, 1.0 / rate)
+    if (up, down) == (1, 1):
+        return 0.0
+    return FILTER_HALF_LENGTH * max(up, down) / up * step
+
+
 def anti_alias_filter(up: int, down: int) -> np.ndarray:
     """The FIR low-pass of a rate change by up/down: cut-off at the lower Nyquist frequency.
 
@@ -137,9 +160,7 @@ def resample_onto(t: np.ndarray, x: np.ndarray, grid: np.ndarray) -> np.ndarray:
     """
     start, step, y = _uniform(t, x)
     target = float(grid[1] - grid[0])
-    # The nearest ratio with a denominator up to 1000; what it misses the spline absorbs.
-    ratio = Fraction(step / target).limit_denominator(MAX_RATE_DENOMINATOR)
-    up, down = ratio.numerator, ratio.denominator
+    up, down = _rate_change(step, target)
     if (up, down) != (1, 1):
         y = _change_rate(y, up, down)
         step = step * down / up
@@ -153,7 +174,8 @@ def resample_onto(t: np.ndarray, x: np.ndarray, grid: np.ndarray) -> np.ndarray:
 
 
 def _common_grid(times: list[np.ndarray], rate: float) -> np.ndarray:
-    """Uniform grid at ``rate`` over the span every channel covers (a shared time vector if all share one)."""
+    """Uniform grid at ``rate`` over the span every channel covers, less the ends a rate change
+    spoils (:func:`edge_s`); the channels' own time vector if all share one at that rate."""
     first = times[0]
     step = 1.0 / rate
     if all(t is first or (t.size == first.size and np.array_equal(t, first)) for t in times):
@@ -161,8 +183,8 @@ def _common_grid(times: list[np.ndarray], rate: float) -> np.ndarray:
         grid = start + own * np.arange(first.size)
         if abs(own - step) < 1e-9 * step and np.max(np.abs(first - grid)) < MAX_JITTER * own:
             return first.copy()
-    start = max(float(t[0]) for t in times)
-    end = min(float(t[-1]) for t in times)
+    start = max(float(t[0]) + edge_s(t, rate) for t in times)
+    end = min(float(t[-1]) - edge_s(t, rate) for t in times)
     n = int(math.floor((end - start) / step * (1.0 + 1e-12))) + 1
     return start + step * np.arange(max(n, 0))
 
