@@ -32,7 +32,7 @@ from scipy.interpolate import make_interp_spline
 from scipy.signal import firwin, resample_poly
 
 from monorail_exu.errors import CaseError, MeasurementError
-from monorail_exu.files.measurement_format import MAX_JITTER, format_number, format_value
+from monorail_exu.files.measurement_format import MAX_JITTER, MIN_DURATION_S, format_number, format_value
 from monorail_exu.importers.import_map import ACCELERATION_UNITS, SPEED_UNITS, ImportMap
 from monorail_exu.importers.recording import Recording
 from monorail_exu.response import Response
@@ -262,6 +262,12 @@ def convert_recording(recording: Recording, import_map: ImportMap, map_label: st
                 )
             take = np.flatnonzero((grid >= window.start_s - 0.5 * step) & (grid < window.end_s - 0.5 * step))
         t = np.ascontiguousarray(grid[take])
+        if t.size * step < MIN_DURATION_S * (1.0 - 1e-9):
+            where = f"{map_label}: runs[{k}]" if window is not None else recording.label
+            raise CaseError(
+                f"{where}: {format_number(t.size * step)} s of data that every mapped channel covers, a run needs "
+                f"at least {MIN_DURATION_S:g} s"
+            )
         channels = {}
         for name, x in on_grid.items():
             y = x[take]
