@@ -20,10 +20,13 @@ run, the whole span). A channel whose rate changes loses FILTER_HALF_LENGTH * ma
 200 Hz), where the filter would see its padding instead of the signal. In every run each
 acceleration channel's mean is subtracted (``remove_offset``, default on): that removes
 gravity and the offsets of DC-coupled accelerometers — and any true mean acceleration of
-the run, such as a traction force's on the x axis. The speed keeps its values.
+the run, such as a traction force's on the x axis. The speed keeps its values. Where the
+file declares a channel's unit and it differs from the map's, a warning is logged and
+the map's unit is used.
 """
 from __future__ import annotations
 
+import logging
 import math
 from fractions import Fraction
 
@@ -39,6 +42,13 @@ from monorail_exu.response import Response
 
 __all__ = ["anti_alias_filter", "convert_recording", "edge_s", "resample_onto", "run_file_name"]
 
+log = logging.getLogger("monorail_exu.importers")
+
+#: Spellings of units that loggers declare, as the map's unit they mean.
+_UNIT_SPELLINGS = {"m/s^2": "m/s^2", "m/s²": "m/s^2", "m/s2": "m/s^2", "m/s/s": "m/s^2", "m/(s^2)": "m/s^2",
+                   "g": "g", "g0": "g", "gn": "g", "mm/s^2": "mm/s^2", "mm/s²": "mm/s^2", "mm/s2": "mm/s^2",
+                   "km/h": "km/h", "kph": "km/h", "kmh": "km/h", "m/s": "m/s"}
+
 #: Largest denominator of the rational rate change up/down of one channel.
 MAX_RATE_DENOMINATOR = 1000
 #: Half-length of the anti-aliasing FIR filter in units of max(up, down) taps.
@@ -52,6 +62,17 @@ _ON_GRID = 1e-6
 def run_file_name(k: int) -> str:
     """File name of the k-th run (from 0) of an imported data set."""
     return f"run_{k + 1:02d}.csv"
+
+
+def _warn_on_declared_unit(recording: Recording, name: str, unit: str, where: str) -> None:
+    """Log a warning where the file declares a known unit other than the map's (the map wins)."""
+    declared = recording.unit(name) if recording.has(name) else None
+    if not declared:
+        return
+    meant = _UNIT_SPELLINGS.get(declared.replace(" ", "").lower())
+    if meant is not None and meant != unit:
+        log.warning("%s: channel %r is declared in %s, the map (%s) says %s; the map's unit is used",
+                    recording.label, name, declared, where, unit)
 
 
 def _checked_signal(recording: Recording, name: str, time_name: str | None, where: str):
@@ -225,11 +246,13 @@ def convert_recording(recording: Recording, import_map: ImportMap, map_label: st
     for source, entry in import_map.channels.items():
         where = f"{map_label} channels.{source}"
         t, x = _checked_signal(recording, source, entry.time, where)
+        _warn_on_declared_unit(recording, source, entry.unit, where)
         accelerations[entry.channel] = (t, x * (ACCELERATION_UNITS[entry.unit] * entry.sign))
     speed = import_map.speed
     speed_signal = None
     if speed.source is not None:
         t, v = _checked_signal(recording, speed.source, speed.time, f"{map_label} speed.source")
+        _warn_on_declared_unit(recording, speed.source, speed.unit, f"{map_label} speed.unit")
         speed_signal = (t, v * SPEED_UNITS[speed.unit])
 
     fastest = max(_rate(t) for t, _ in accelerations.values())

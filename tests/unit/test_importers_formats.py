@@ -173,3 +173,21 @@ def test_gravity_is_removed_by_default(tmp_path):
     expected = G * 0.02 * np.sin(2 * np.pi * 1.5 * T)             # 18 whole periods: the mean is the 1 g
     np.testing.assert_allclose(run["carbody_front_z"], expected, rtol=0, atol=1e-9)
     assert run.speed_kmh == 54.0 and run.speed_samples_kmh is None
+
+
+def test_a_unit_the_file_declares_otherwise_is_warned_about_and_the_map_wins(tmp_path, caplog):
+    path = _csv(tmp_path / "rec.csv", ";", ",")
+    (tmp_path / "map.yaml").write_text(textwrap.dedent("""\
+        format: monorail-import-map/1
+        channels:
+          AccZ_Front: {channel: carbody_front_z, unit: m/s^2}
+        speed: {source: VehicleSpeed, unit: km/h}
+        """))
+    with caplog.at_level("WARNING", logger="monorail_exu.importers"):
+        (run,) = import_recording(path, tmp_path / "map.yaml", tmp_path / "set").runs
+    assert [r.getMessage() for r in caplog.records] == [
+        f"{path}: channel 'AccZ_Front' is declared in g, the map ({tmp_path / 'map.yaml'} channels.AccZ_Front) "
+        "says m/s^2; the map's unit is used",
+        f"{path}: channel 'VehicleSpeed' is declared in m/s, the map ({tmp_path / 'map.yaml'} speed.unit) "
+        "says km/h; the map's unit is used"]
+    np.testing.assert_allclose(run["carbody_front_z"], -0.02 * np.sin(2 * np.pi * 1.5 * T), atol=1e-9)
