@@ -14,7 +14,9 @@ speed ramp does not leak into the filter's images); a channel whose time stamps
 jitter by more than 1 % of a step is first interpolated linearly onto a uniform grid
 at its own mean rate. The result is then shifted onto the common grid by a cubic
 spline (its start rarely falls on the grid); a channel already on the grid is taken
-as it is, sample for sample. The recording is cut into the map's runs (default: one
+as it is, sample for sample. A speed channel sampled no faster than the grid is
+interpolated linearly instead (nothing can alias; it keeps its ends and stays within
+its samples' range). The recording is cut into the map's runs (default: one
 run, the whole span). A channel whose rate changes loses FILTER_HALF_LENGTH * max(up, down)
 / up source samples at each end (:func:`edge_s`, e.g. 0.32 s of a 100 Hz channel brought to
 200 Hz), where the filter would see its padding instead of the signal. In every run each
@@ -194,18 +196,19 @@ def resample_onto(t: np.ndarray, x: np.ndarray, grid: np.ndarray) -> np.ndarray:
     return make_interp_spline(ty, y, k=3)(np.clip(grid, ty[0], ty[-1]))
 
 
-def _common_grid(times: list[np.ndarray], rate: float) -> np.ndarray:
+def _common_grid(times: list[tuple[np.ndarray, float]], rate: float) -> np.ndarray:
     """Uniform grid at ``rate`` over the span every channel covers, less the ends a rate change
-    spoils (:func:`edge_s`); the channels' own time vector if all share one at that rate."""
-    first = times[0]
+    spoils (``times`` holds each channel's time and that edge, s); the channels' own time vector
+    if all share one at that rate."""
+    first = times[0][0]
     step = 1.0 / rate
-    if all(t is first or (t.size == first.size and np.array_equal(t, first)) for t in times):
+    if all(t is first or (t.size == first.size and np.array_equal(t, first)) for t, _ in times):
         start, own, _ = _uniform(first, first)
         grid = start + own * np.arange(first.size)
         if abs(own - step) < 1e-9 * step and np.max(np.abs(first - grid)) < MAX_JITTER * own:
             return first.copy()
-    start = max(float(t[0]) + edge_s(t, rate) for t in times)
-    end = min(float(t[-1]) - edge_s(t, rate) for t in times)
+    start = max(float(t[0]) + edge for t, edge in times)
+    end = min(float(t[-1]) - edge for t, edge in times)
     n = int(math.floor((end - start) / step * (1.0 + 1e-12))) + 1
     return start + step * np.arange(max(n, 0))
 
@@ -262,12 +265,19 @@ def convert_recording(recording: Recording, import_map: ImportMap, map_label: st
             f"{map_label}: channels: the fastest acceleration channel is sampled at {format_number(rate)} Hz, "
             "a measured data set needs at least 100 Hz"
         )
-    times = [t for t, _ in accelerations.values()] + ([speed_signal[0]] if speed_signal else [])
+    times = [(t, edge_s(t, rate)) for t, _ in accelerations.values()]
+    # A speed sampled no faster than the grid is interpolated linearly: nothing to alias, no
+    # filter ends to cut (a 10 Hz tachometer would lose 3.2 s at each end), a ramp stays exact.
+    speed_linear = speed_signal is not None and _rate(speed_signal[0]) <= rate * (1.0 + 1e-9)
+    if speed_signal is not None:
+        times.append((speed_signal[0], 0.0 if speed_linear else edge_s(speed_signal[0], rate)))
     grid = _common_grid(times, rate)
     if grid.size < 2:
         raise MeasurementError(f"{recording.label}: the mapped channels share no common stretch of time")
     on_grid = {name: resample_onto(t, x, grid) for name, (t, x) in accelerations.items()}
-    speed_on_grid = None if speed_signal is None else resample_onto(*speed_signal, grid)
+    speed_on_grid = None
+    if speed_signal is not None:
+        speed_on_grid = np.interp(grid, *speed_signal) if speed_linear else resample_onto(*speed_signal, grid)
 
     step = 1.0 / rate
     windows = import_map.runs or [None]

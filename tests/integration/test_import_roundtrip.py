@@ -4,11 +4,11 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from tests.conftest import CASES, short
 from monorail_exu.cli.main import main
 from monorail_exu.config.case import load_case
 from monorail_exu.files.measurement import read_measurement, write_measurement
 from monorail_exu.simulation.run import simulate_run
+from tests.conftest import CASES, short
 
 G = 9.80665
 SPEED = 60.0

@@ -60,14 +60,14 @@ def test_mdf(tmp_path, version, suffix):
 
     mdf = MDF(version=version)
     mdf.append([Signal(BODY_G, T, name="AccZ_Front", unit="g"), Signal(BOGIE_MM, T, name="BogieFrontZ", unit="mm/s^2")])
-    tv = np.arange(0.0, 12.0, 0.02)                               # the speed in its own group at 50 Hz
+    tv = np.arange(0.0, 12.0, 0.05)                               # the speed in its own group at 20 Hz
     mdf.append([Signal(15.0 + 0.1 * tv, tv, name="VehicleSpeed", unit="m/s")])
     path = mdf.save(tmp_path / f"rec{suffix}", overwrite=True)
     mdf.close()
     assert source_format(path) == "mdf"
     m = _import(tmp_path, path)
-    run = _check(m, t=m.runs[0].time, speed_tol=1e-9)              # the slow speed's ends are cut
-    assert run.time[0] == pytest.approx(32 * 0.02) and run.sample_rate_hz == pytest.approx(FS)
+    run = _check(m, t=T[:m.runs[0].time.size], speed_tol=1e-12)   # the ramp interpolated linearly: exact
+    assert run.time[-1] == pytest.approx(11.95)                      # up to the speed's last sample
 
 
 def test_tdms(tmp_path):
