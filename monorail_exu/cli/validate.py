@@ -13,7 +13,8 @@ def validate_file(path: str | Path) -> str:
     """Validate a file by its ``format:`` key; return the kind found.
 
     Case files (``monorail-case/1``; everything ``run`` would refuse), study files (``monorail-study/1``), measured
-    data sets (``monorail-measurement/1``: the folder or its manifest), vehicle
+    data sets (``monorail-measurement/1``: the folder or its manifest), import maps
+    (``monorail-import-map/1``), vehicle
     files (no ``format`` key; recognised by ``car_body``) and measured track
     profiles (``.csv``).
 
@@ -50,8 +51,13 @@ def validate_file(path: str | Path) -> str:
 
         load_study(path)
         return "study (monorail-study/1)"
+    if fmt == "monorail-import-map/1":
+        from monorail_exu.importers.import_map import load_import_map
+
+        load_import_map(path)
+        return "import map (monorail-import-map/1)"
     if fmt is None and "car_body" in data:
         check_tyre_statics(validate_model(Vehicle, data, str(path)), str(path))
         return "vehicle"
-    known = ", ".join([CASE_FORMAT, "monorail-study/1", "monorail-measurement/1"])
+    known = ", ".join([CASE_FORMAT, "monorail-study/1", "monorail-measurement/1", "monorail-import-map/1"])
     raise CaseError(f"{path}: format: unknown file kind {fmt!r} (expected one of: {known}, or a vehicle file)")

@@ -1,7 +1,8 @@
 """Measured data sets, format ``monorail-measurement/1``: the public entry points.
 
 A measured data set is a folder holding ``manifest.yaml`` and one CSV file per
-run (one constant speed per run); the format is specified in
+run (at one constant speed, or at the varying speed of its column ``speed_kmh``); the
+format is specified in
 ``docs/measurement-format.md``.
 
 - :func:`read_measurement` (:mod:`~monorail_exu.files.measurement_reader`) enforces

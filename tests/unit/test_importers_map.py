@@ -142,3 +142,13 @@ def test_a_missing_library_names_the_extra_to_install(tmp_path, capsys, monkeypa
     assert status == 2 and not folder.exists()
     assert err == (f"error: {source}: reading MDF files needs the Python package asammdf; install it with: "
                    "pip install 'monorail-exu[loggers]'\n")
+
+
+def test_validate_checks_an_import_map(tmp_path, capsys):
+    (tmp_path / "map.yaml").write_text(GOOD)
+    assert main(["validate", str(tmp_path / "map.yaml")]) == 0
+    assert capsys.readouterr().out == f"{tmp_path / 'map.yaml'}: valid import map (monorail-import-map/1)\n"
+    (tmp_path / "map.yaml").write_text(_bad(GOOD, "unit: g,", "unit: gee,"))
+    assert main(["validate", str(tmp_path / "map.yaml")]) == 2
+    assert capsys.readouterr().err == (f"error: {tmp_path / 'map.yaml'}: channels.AccZ_Front.unit: unknown unit "
+                                       "'gee', expected one of: m/s^2, g, mm/s^2 (got 'gee')\n")
