@@ -53,6 +53,8 @@ _UNIT_SPELLINGS = {"m/s^2": "m/s^2", "m/s²": "m/s^2", "m/s2": "m/s^2", "m/s/s":
 
 #: Largest denominator of the rational rate change up/down of one channel.
 MAX_RATE_DENOMINATOR = 1000
+#: Relative difference from the exact rate ratio that a simpler ratio may have.
+RATE_TOLERANCE = 1e-4
 #: Half-length of the anti-aliasing FIR filter in units of max(up, down) taps.
 FILTER_HALF_LENGTH = 32
 #: Kaiser window parameter of the anti-aliasing filter.
@@ -121,9 +123,17 @@ def _uniform(t: np.ndarray, x: np.ndarray) -> tuple[float, float, np.ndarray]:
 
 
 def _rate_change(step: float, target: float) -> tuple[int, int]:
-    """up, down of the rate change from time step ``step`` to ``target``: the nearest ratio with a
-    denominator up to 1000 (what it misses, the spline onto the grid absorbs)."""
-    ratio = Fraction(step / target).limit_denominator(MAX_RATE_DENOMINATOR)
+    """up, down of the rate change from time step ``step`` to ``target``.
+
+    The simplest ratio (smallest denominator, up to 1000) within 1e-4 of the exact one, so
+    that a logger clock off by a few ppm (500.01 Hz) is not resampled by 39999/100000 with a
+    filter of millions of taps; what the ratio misses, the spline onto the grid absorbs.
+    """
+    exact = step / target
+    for denominator in range(1, MAX_RATE_DENOMINATOR + 1):
+        ratio = Fraction(exact).limit_denominator(denominator)
+        if abs(float(ratio) - exact) <= RATE_TOLERANCE * exact:
+            break
     return ratio.numerator, ratio.denominator
 
 

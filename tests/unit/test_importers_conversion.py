@@ -186,3 +186,18 @@ def test_a_run_window_outside_the_recording_and_a_slow_recording_are_refused():
         convert_recording(*_one(t, np.zeros_like(t)), "map.yaml")
     assert str(info.value) == ("map.yaml: channels: the fastest acceleration channel is sampled at 50.0 Hz, "
                                "a measured data set needs at least 100 Hz")
+
+
+def test_a_logger_clock_a_few_ppm_off_is_resampled_by_a_simple_ratio():
+    """500.01 Hz onto 200 Hz: resampled by 2/5 (a filter of 321 taps, not 1e5), the 2e-5 rate
+    difference absorbed by the spline; the sine stays within 5e-4."""
+    from monorail_exu.importers.convert import _rate_change
+
+    assert _rate_change(1 / 500.01, 1 / 200) == (2, 5)
+    assert _rate_change(1 / 199.99, 1 / 200) == (1, 1)
+    assert _rate_change(1 / 300.0, 1 / 200) == (2, 3)
+    t = np.arange(0.0, 12.0, 1 / 500.01)
+    rec = ArrayRecording({"a": (t, np.sin(2 * np.pi * 3.0 * t))})
+    (run,) = convert_recording(rec, _map({"a": {"channel": "carbody_front_z", "unit": "m/s^2"}},
+                                         sample_rate_hz=200.0, remove_offset=False), "map.yaml")
+    assert np.max(np.abs(run["carbody_front_z"] - np.sin(2 * np.pi * 3.0 * run.time))) < 5e-4
