@@ -190,7 +190,7 @@ def test_a_run_window_outside_the_recording_and_a_slow_recording_are_refused():
 
 def test_a_logger_clock_a_few_ppm_off_is_resampled_by_a_simple_ratio():
     """500.01 Hz onto 200 Hz: resampled by 2/5 (a filter of 321 taps, not 1e5), the 2e-5 rate
-    difference absorbed by the spline; the sine stays within 5e-4."""
+    difference absorbed by the spline; the sine stays within 1e-4 (measured 1.1e-5)."""
     from monorail_exu.importers.convert import _rate_change
 
     assert _rate_change(1 / 500.01, 1 / 200) == (2, 5)
@@ -200,4 +200,4 @@ def test_a_logger_clock_a_few_ppm_off_is_resampled_by_a_simple_ratio():
     rec = ArrayRecording({"a": (t, np.sin(2 * np.pi * 3.0 * t))})
     (run,) = convert_recording(rec, _map({"a": {"channel": "carbody_front_z", "unit": "m/s^2"}},
                                          sample_rate_hz=200.0, remove_offset=False), "map.yaml")
-    assert np.max(np.abs(run["carbody_front_z"] - np.sin(2 * np.pi * 3.0 * run.time))) < 5e-4
+    assert np.max(np.abs(run["carbody_front_z"] - np.sin(2 * np.pi * 3.0 * run.time))) < 1e-4
