@@ -102,7 +102,9 @@ def _bad(text: str, old: str, new: str) -> str:
      "{map}: format: unknown format 'monorail-import-map/2', expected 'monorail-import-map/1' "
      "(got 'monorail-import-map/2')"),
     (_bad(GOOD, "format: monorail-import-map/1\n", ""), "{map}: format: missing, expected 'monorail-import-map/1'"),
-])
+], ids=["unknown-source-channel", "channel-name-pattern", "unknown-unit", "unknown-speed-unit", "missing-speed",
+        "speed-unit-missing", "negative-constant-speed", "window-outside", "window-too-short", "sign",
+        "channel-twice", "no-carbody-z", "unknown-key", "unknown-format", "missing-format"])
 def test_every_refusal_of_the_map_is_one_line_exit_2_and_nothing_written(tmp_path, logger_csv, capsys, map_text,
                                                                          message):
     status, out, err, folder = _run(tmp_path, logger_csv, map_text, capsys)
