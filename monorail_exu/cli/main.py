@@ -84,7 +84,7 @@ def cmd_modes(args) -> int:
     from monorail_exu.linear.modes import case_modes
 
     case = _case(args)
-    speed = args.speed if args.speed is not None else case.run.speeds_kmh[0]
+    speed = args.speed if args.speed is not None else (case.run.speeds_kmh or [case.run.speed_profile[0][1]])[0]
     lo, hi = case.vehicle.speed_range_kmh
     if not lo <= speed <= hi:
         raise UsageError(f"--speed: {speed:g} km/h is outside the vehicle's range {lo:g}-{hi:g} km/h")

@@ -12,7 +12,7 @@ from pathlib import Path
 from typing import Annotated, Any, Literal
 
 import yaml
-from pydantic import Field, field_validator
+from pydantic import Field, field_validator, model_validator
 
 from monorail_exu.config.keys import check_model_key, parse_key, set_key
 from monorail_exu.config.schema import Strict, read_yaml, validate_model
@@ -118,11 +118,57 @@ class WheelsSection(Strict):
 
 
 class RunSection(Strict):
-    speeds_kmh: Annotated[list[Positive], Field(min_length=1)] = Field(description="constant running speeds, km/h")
+    speeds_kmh: Annotated[list[Positive], Field(min_length=1)] | None = Field(
+        None, description="constant running speeds, km/h, one run each (this or speed_profile)")
+    speed_profile: list[tuple[float, float]] | None = Field(
+        None, description="one run at varying speed instead of speeds_kmh: points [time_s, speed_kmh], "
+                          "time from the record's start (the first 0, increasing), s, speed km/h, linear "
+                          "between them; the run-in is driven at the first speed, the record spans the "
+                          "profile (run.duration_s is its last time)")
     duration_s: Annotated[float, Field(ge=10.0)] = Field(
         30.0, description="recorded length per speed, s (at least 10 s, the shortest valid measured run)")
     sample_rate_hz: Annotated[float, Field(ge=100)] = Field(200.0, description="output sampling rate, Hz")
     run_in_s: NonNegative = Field(6.0, description="simulated before recording starts, s")
+
+    # -- speed profile (one run at varying speed) ------------------------------------------
+    @field_validator("speed_profile")
+    @classmethod
+    def _profile_points(cls, points):
+        if points is None:
+            return points
+        if len(points) < 2:
+            raise ValueError(f"needs at least two points [time_s, speed_kmh], got {len(points)}")
+        if points[0][0] != 0:
+            raise ValueError(f"the first point's time must be 0 s (the record's start), got {points[0][0]:g} s")
+        for i in range(1, len(points)):
+            if not points[i][0] > points[i - 1][0]:
+                raise ValueError(f"times must increase: point {i} at {points[i][0]:g} s is not after "
+                                 f"point {i - 1} at {points[i - 1][0]:g} s")
+        for i, (_, v) in enumerate(points):
+            if not v > 0:
+                raise ValueError(f"point {i}: speed {v:g} km/h is not > 0")
+        if points[-1][0] < 10.0:
+            raise ValueError(f"the record spans the profile: its last time {points[-1][0]:g} s is shorter than "
+                             "10 s, the shortest valid measured run")
+        return points
+
+    @model_validator(mode="after")
+    def _speeds_or_profile(self):
+        if (self.speeds_kmh is None) == (self.speed_profile is None):
+            raise ValueError("give exactly one of speeds_kmh (constant speeds) and speed_profile "
+                             "(one run at varying speed)" + (", not both" if self.speeds_kmh else ""))
+        if self.speed_profile is not None:
+            end = float(self.speed_profile[-1][0])
+            if "duration_s" in self.model_fields_set and self.duration_s != end:
+                raise ValueError(f"duration_s: {self.duration_s:g} s, but the record spans the speed_profile "
+                                 f"({end:g} s); leave duration_s out")
+            object.__setattr__(self, "duration_s", end)
+        return self
+
+    @property
+    def varying_speed(self) -> bool:
+        """True when the case runs a speed profile (one run at varying speed)."""
+        return self.speed_profile is not None
 
 
 class SolverSection(Strict):
@@ -204,10 +250,14 @@ class Case:
         problems = []
         src = self.source
         lo, hi = self.vehicle.speed_range_kmh
-        for i, v in enumerate(self.run.speeds_kmh):
+        for i, v in enumerate(self.run.speeds_kmh or []):
             if not lo <= v <= hi:
                 problems.append(f"{src}: run.speeds_kmh[{i}]: {v:g} km/h is outside the vehicle's range "
                                 f"{lo:g}-{hi:g} km/h")
+        for i, (t, v) in enumerate(self.run.speed_profile or []):
+            if not lo <= v <= hi:
+                problems.append(f"{src}: run.speed_profile[{i}]: {v:g} km/h at {t:g} s is outside the vehicle's "
+                                f"range {lo:g}-{hi:g} km/h")
         if self.solver.step_s > 1.0 / self.run.sample_rate_hz:
             problems.append(f"{src}: solver.step_s: {self.solver.step_s:g} s is longer than the sample period "
                             f"{1.0 / self.run.sample_rate_hz:g} s of run.sample_rate_hz")
@@ -274,6 +324,9 @@ class Case:
     def resolved(self) -> dict:
         """Every key with its default filled in, and the resolved vehicle."""
         out = self.model.model_dump(by_alias=True, mode="json")
+        for key in ("speeds_kmh", "speed_profile"):   # the one of the two that is not used
+            if out["run"][key] is None:
+                del out["run"][key]
         out["name"] = self.name
         out["resolved_vehicle"] = self.vehicle.model_dump(mode="json")
         return out

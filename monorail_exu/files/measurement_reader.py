@@ -42,6 +42,9 @@ _NUMBER = re.compile(
 _NAN_TEXT = {"nan", "+nan", "-nan"}
 
 
+#: The optional per-sample speed column of a run at varying speed, km/h (metadata["speed_kmh"]).
+SPEED_COLUMN = "speed_kmh"
+
 def _decode(path: Path, label: str) -> str:
     """Read a text file as UTF-8 (an optional BOM is dropped), newlines normalised."""
     text = decode_utf8(path.read_bytes(), label, MeasurementError)
@@ -260,8 +263,10 @@ def _read_run_file(path: Path, label: str) -> tuple[np.ndarray, dict[str, np.nda
             f"{label}: line 1: no 'time' column (header: {header_line.strip()!r})"
         )
     channel_cols = [j for j, name in enumerate(header) if is_channel_name(name)]
+    speed_cols = [j for j, name in enumerate(header) if name == SPEED_COLUMN][:1]
     ignored_cols = [
-        j for j, name in enumerate(header) if name != "time" and not is_channel_name(name)
+        j for j, name in enumerate(header)
+        if name != "time" and not is_channel_name(name) and j not in speed_cols
     ]
     for j in ignored_cols:
         msg = (
@@ -280,7 +285,7 @@ def _read_run_file(path: Path, label: str) -> tuple[np.ndarray, dict[str, np.nda
     if not body:
         raise MeasurementError(f"{label}: line 2: no data rows after the header")
     nrow = body.count("\n") + 1
-    used = [seen["time"], *channel_cols]
+    used = [seen["time"], *channel_cols, *speed_cols]
     values = None
     if not ignored_cols:
         # Fast path: the C parser checks the field count of every row itself.
@@ -310,6 +315,13 @@ def _read_run_file(path: Path, label: str) -> tuple[np.ndarray, dict[str, np.nda
     channels = {
         header[j]: np.ascontiguousarray(values[:, c + 1]) for c, j in enumerate(channel_cols)
     }
+    if speed_cols:   # the run's speed at each sample, km/h
+        speed = np.ascontiguousarray(values[:, -1])
+        bad = np.flatnonzero(speed <= 0)
+        if bad.size:
+            raise MeasurementError(f"{label}: column {SPEED_COLUMN!r}, line {int(bad[0]) + 2}: "
+                                   f"speed {format_value(speed[bad[0]])} km/h is not > 0")
+        channels[SPEED_COLUMN] = speed
     return t, channels
 
 
@@ -370,6 +382,8 @@ def read_measurement(folder: str | os.PathLike) -> Measurement:
             raise MeasurementError(f"{file}: {what} (listed in {MANIFEST_NAME} runs[{k}].file)")
         t, channels = _read_run_file(path, file)
         metadata: dict[str, Any] = {"file": str(path)}
+        if SPEED_COLUMN in channels:
+            metadata[SPEED_COLUMN] = channels.pop(SPEED_COLUMN)
         if entry["start_position_m"] is not None:
             metadata["start_position_m"] = entry["start_position_m"]
         runs.append(

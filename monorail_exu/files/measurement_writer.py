@@ -109,6 +109,17 @@ def _check_response(r: Response, label: str) -> tuple[np.ndarray, np.ndarray, li
 
 
 
+def _speed_column(r: Response, label: str) -> np.ndarray | None:
+    """A run's per-sample speed (``metadata["speed_kmh"]``, km/h), checked; None for a constant speed."""
+    speed = r.metadata.get("speed_kmh") if r.metadata else None
+    if speed is None:
+        return None
+    speed = np.asarray(speed, dtype=float)
+    if speed.shape != np.shape(r.time) or not np.all(np.isfinite(speed)) or np.any(speed <= 0):
+        raise MeasurementError(f"{label}: speed_kmh: expected {np.size(r.time)} finite speeds > 0 km/h, one per sample")
+    return speed
+
+
 def write_measurement(
     folder: str | os.PathLike,
     runs: list[Response],
@@ -126,7 +137,10 @@ def write_measurement(
         Runs to write: time in s (uniform, at least 100 Hz, at least 10 s),
         channels in m/s^2 named ``<body>_<place>_<axis>`` with at least one
         ``carbody_*_z``, speed in km/h (> 0). ``metadata["start_position_m"]``
-        (track position at time 0, in m) goes into the manifest when present.
+        (track position at time 0, in m) goes into the manifest when present;
+        ``metadata["speed_kmh"]`` (an array as long as time, km/h, > 0: a run at varying
+        speed) is written as the run's ``speed_kmh`` column, and the manifest's
+        ``speed_kmh`` is then its mean.
     vehicle : str, optional
         Vehicle name written to the manifest.
     description : str, optional
@@ -188,6 +202,7 @@ def write_measurement(
             )
     names = _run_file_names(runs)
     prepared = [_check_response(r, name) for r, name in zip(runs, names)]
+    speeds = [_speed_column(r, name) for r, name in zip(runs, names)]
 
     manifest: dict[str, Any] = {"format": MEASUREMENT_FORMAT}
     if description is not None:
@@ -196,8 +211,9 @@ def write_measurement(
         manifest["vehicle"] = vehicle
     manifest.update(extra)
     manifest["runs"] = []
-    for r, name in zip(runs, names):
-        entry: dict[str, Any] = {"file": name, "speed_kmh": float(r.speed_kmh)}
+    for r, name, speed in zip(runs, names, speeds):
+        mean = float(r.speed_kmh) if speed is None else float(np.mean(speed))
+        entry: dict[str, Any] = {"file": name, "speed_kmh": mean}
         start = r.metadata.get("start_position_m") if r.metadata else None
         if start is not None:
             entry["start_position_m"] = float(start)
@@ -208,9 +224,11 @@ def write_measurement(
     manifest_path = folder / MANIFEST_NAME
     if manifest_path.exists():
         manifest_path.unlink()  # never an old manifest over a half-replaced set
-    for name, (t, data, order) in zip(names, prepared):
+    for name, (t, data, order), speed in zip(names, prepared, speeds):
         columns = {"time": t, **{ch: data[:, c] for c, ch in enumerate(order)}}
-        write_columns(folder / name, columns, fmt=[_TIME_FMT] + [_DATA_FMT] * len(order))
+        if speed is not None:
+            columns["speed_kmh"] = speed
+        write_columns(folder / name, columns, fmt=[_TIME_FMT] + [_DATA_FMT] * (len(columns) - 1))
         log.debug("wrote %s: %d samples, %d channels", name, t.size, len(order))
     atomic_write_text(manifest_path, manifest_text)
     fsync_folder(folder)

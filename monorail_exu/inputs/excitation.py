@@ -1,7 +1,9 @@
 """Inputs under every tyre: beam surface irregularity and wheel out-of-round.
 
-The vehicle runs at constant speed in a frame moving with it, so tyre i at
-longitudinal position a_i sees its surface at track position x0 + v t + a_i. All
+The vehicle runs in a frame moving with it, so tyre i at longitudinal position a_i
+sees its surface at track position x0 + s(t) + a_i, s(t) the distance travelled
+(v t at constant speed, see :mod:`monorail_exu.inputs.motion`), and the surface's rate
+is its slope times v(t). All
 inputs are tabulated once on the time grid of the integrator before the run; the
 solver's per-step work is then a table look-up.
 """
@@ -57,14 +59,14 @@ class TyreInputs:
 def tabulate_inputs(tyres, speed: float, time: np.ndarray, step: float, surfaces=None,
                     x_start: float = 0.0, ramp_s: float = 0.0,
                     harmonics: list[Harmonic] = (), equivalent_irregularity: bool = True,
-                    shaker: tuple[list[float], float] | None = None, beam=None) -> TyreInputs:
+                    shaker: tuple[list[float], float] | None = None, beam=None, motion=None) -> TyreInputs:
     """Surface inputs of every tyre on the time grid.
 
     Parameters
     ----------
     tyres : list of TyreSpec
     speed : float
-        m/s.
+        m/s (the constant speed; ignored when ``motion`` is given).
     surfaces : TrackSurfaces or None
         Beam surfaces (None: smooth beam).
     x_start : float
@@ -80,28 +82,35 @@ def tabulate_inputs(tyres, speed: float, time: np.ndarray, step: float, surfaces
     beam : callable, optional
         x -> (z, slope) of deterministic beam features (span sag, local defects, see
         :mod:`monorail_exu.inputs.beam`) added under every driving tyre.
+    motion : Motion, optional
+        The vehicle's motion on ``time`` (:class:`~monorail_exu.inputs.motion.Motion`): the
+        distance s(t) and speed v(t) at which the inputs are read; default constant ``speed``.
     """
+    if motion is not None:
+        distance, speed = motion.distance, motion.speed
+    else:
+        distance = speed * time
     n = len(tyres)
     u = np.zeros((len(time), n))
     ud = np.zeros((len(time), n))
     w, wd = ramp(time, ramp_s)
     if surfaces is not None:
         for i, t in enumerate(tyres):
-            x = x_start + speed * time + t.contact[0]
+            x = x_start + distance + t.contact[0]
             z, slope = surfaces.displacement(t.surface, x)
             u[:, i] = w * z
             ud[:, i] = wd * z + w * speed * slope
     if beam is not None:
         for i, t in enumerate(tyres):
             if t.spin_index >= 0:
-                z, slope = beam(x_start + speed * time + t.contact[0])
+                z, slope = beam(x_start + distance + t.contact[0])
                 u[:, i] += w * z
                 ud[:, i] += wd * z + w * speed * slope
     if equivalent_irregularity and harmonics:
         driving = [t for t in tyres if t.spin_index >= 0]
         r_roll = np.array([t.rolling_radius for t in driving])
         # distance travelled over the rolling radius: the angle the wheel turned
-        angle = (speed * time)[:, None] / r_roll[None, :]
+        angle = distance[:, None] / r_roll[None, :]
         dR, dRt = harmonic_sum(list(harmonics), len(driving), angle)
         for j, t in enumerate(driving):
             col = tyres.index(t)

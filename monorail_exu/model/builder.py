@@ -56,6 +56,7 @@ from monorail_exu.model.layout import (
     vertical_row,
 )
 from monorail_exu.model.step_kernel import pack_step_constants, tyre_step
+from monorail_exu.model.traction import spin_load_per_acceleration
 from monorail_exu.model.tyres import RollingTyreSet
 
 log = logging.getLogger(__name__)
@@ -70,7 +71,8 @@ class Model:
     mbs : exudyn.MainSystem
     vehicle : Vehicle
     speed : float
-        m/s.
+        m/s: the running speed, or in a run at varying speed the reference speed of the tyres'
+        constant linearization (:attr:`~monorail_exu.inputs.motion.Motion.reference_speed`).
     tyres : RollingTyreSet
     sensors : dict
         Sensor name (``carbody_front``...) -> Exudyn sensor index (acceleration).
@@ -102,6 +104,8 @@ class Model:
     reservoir: dict | None = None  # node, names, branch of the air springs' reservoir branches
     pre_step: object = None        # the pre-step function set on mbs
     force_vector: np.ndarray | None = None  # the tyre element's force vector the pre-step last set
+    motion: object = None          # Motion of a run at varying speed (None: constant speed)
+    frame_loads: list = field(default_factory=list)  # loads of the moving frame's acceleration
 
     @property
     def step(self) -> float:
@@ -132,7 +136,7 @@ def _spring(mbs, body0, pos0, body1, pos1, point, stiffness, damping, offset=(0.
 
 def build_model(vehicle: Vehicle, speed_kmh: float, inputs: TyreInputs, harmonics: list[Harmonic] = (),
                 radius_deviation: bool = False, ramp_s: float = 0.0, record_forces: bool = True,
-                tyre_specs=None) -> Model:
+                tyre_specs=None, motion=None) -> Model:
     """Build and assemble the vehicle at one speed, in static equilibrium.
 
     Parameters
@@ -150,8 +154,14 @@ def build_model(vehicle: Vehicle, speed_kmh: float, inputs: TyreInputs, harmonic
     tyre_specs : list of TyreSpec, optional
         The tyres (default :func:`~monorail_exu.model.layout.tyre_layout`); pass them to give
         single tyres another radius (a worn tyre).
+    motion : Motion, optional
+        A run at varying speed (:class:`~monorail_exu.inputs.motion.Motion` on the inputs' grid):
+        the tyres are linearized at its reference speed and read v(t) and s(t) per step, the
+        drive torque and the frame's inertial load follow a(t). ``speed_kmh`` is then ignored.
     """
-    speed = speed_kmh / 3.6
+    if motion is not None and not motion.varying:
+        motion = None
+    speed = speed_kmh / 3.6 if motion is None else motion.reference_speed
     SC = exu.SystemContainer()
     mbs = SC.AddSystem()
     c_pos, b_pos = carbody_cog(vehicle), bogie_cogs(vehicle)
@@ -170,12 +180,13 @@ def build_model(vehicle: Vehicle, speed_kmh: float, inputs: TyreInputs, harmonic
     reservoir = (add_reservoir_branches(mbs, vehicle, nC, bogie_nodes, bending)
                  if vehicle.air_spring.model == "reservoir" else None)
     sensors = _add_sensors(mbs, vehicle, oC, bogie_bodies)
+    frame_loads = _add_frame_acceleration_loads(mbs, [oC, *bogie_bodies]) if motion is not None else []
 
     mbs.Assemble()
     ltg = np.array(mbs.systemData.GetObjectLTGODE2(oT), dtype=int)
     model = Model(SC, mbs, vehicle, speed, tyres, oT, ltg, K_lin, C_lin, inputs, sensors, spring_sensors,
                   {"carbody": nC, "bogies": bogie_nodes, "spin": nS}, bending, list(harmonics),
-                  radius_deviation, ramp_s, reservoir=reservoir)
+                  radius_deviation, ramp_s, reservoir=reservoir, motion=motion, frame_loads=frame_loads)
     model.pre_step = _make_pre_step(model, record_forces)
     mbs.SetPreStepUserFunction(model.pre_step)
     return model
@@ -321,13 +332,18 @@ def _make_pre_step(model: Model, record: bool):
     n_t = len(inputs.time)
     # Q(q*) + K q* + C q*' as one product over (f_n, f_s, f_x, q*, q*')
     force_map = np.hstack([tyres.force_matrix, model.K_lin, model.C_lin])
+    motion = model.motion
+    spin_load = spin_load_per_acceleration(model.vehicle, tyres) if motion is not None else None
     floats, ints = pack_step_constants(tyres, force_map, model.tyre_coordinates, inputs.step, model.ramp_s,
-                                       model.harmonics, model.radius_deviation, n_t, record)
-    table = np.ascontiguousarray(np.hstack([inputs.u, inputs.ud]))
+                                       model.harmonics, model.radius_deviation, n_t, record, spin_load)
+    columns = [inputs.u, inputs.ud] if motion is None else [inputs.u, inputs.ud, motion.table()]
+    table = np.ascontiguousarray(np.hstack(columns))
+    frame_acceleration = _frame_acceleration_setter(model)
     recorded = np.zeros((2, n_t, tyres.n)) if record else np.zeros((2, 1, 1))
     if record:
         zero = np.zeros(tyres.n_q)
-        f_n0, _, _, delta0 = tyres.contact_forces(zero, zero, *inputs.at(0.0))
+        v0 = None if motion is None else float(motion.speed[0])
+        f_n0, _, _, delta0 = tyres.contact_forces(zero, zero, *inputs.at(0.0), v=v0)
         recorded[0, 0], recorded[1, 0] = f_n0, delta0
         model.normal_force, model.deflection = recorded[0], recorded[1]
     force = np.zeros(tyres.n_q)
@@ -341,6 +357,8 @@ def _make_pre_step(model: Model, record: bool):
         tyre_step(sd.GetODE2Coordinates(), sd.GetODE2Coordinates_t(), sd.GetODE2Coordinates_tt(), t, clock,
                   floats, ints, table, force, recorded)
         set_parameter(obj, "forceVector", force)
+        if frame_acceleration is not None:
+            frame_acceleration(t)
         model.last_time = t
         if t >= next_report[0] and model.progress is not None:
             next_report[0] += 1.0
@@ -348,3 +366,34 @@ def _make_pre_step(model: Model, record: bool):
         return True
 
     return pre_step
+
+
+# -- the moving frame's inertial load in a run at varying speed ---------------------------
+# (one place: the frame's inertial loads of a route are to be routed through the same loads)
+def _add_frame_acceleration_loads(mbs, bodies) -> list:
+    """One mass-proportional load per rigid body for the frame's inertial load -m a(t) along x (zero at rest)."""
+    return [mbs.AddLoad(LoadMassProportional(markerNumber=mbs.AddMarker(MarkerBodyMass(bodyNumber=b)),
+                                             loadVector=[0.0, 0.0, 0.0])) for b in bodies]
+
+
+def _frame_acceleration_setter(model: Model):
+    """The per-step update of the frame loads: -a(t) along x at the grid time of t (None: constant speed).
+
+    The acceleration of a speed profile is constant on each of its segments, so the loads
+    are set only when it changes.
+    """
+    if model.motion is None or not model.frame_loads:
+        return None
+    acceleration, step, last = model.motion.acceleration, model.step, len(model.motion.acceleration) - 1
+    set_load = model.mbs.SetLoadParameter
+    loads = model.frame_loads
+    current = [0.0]
+
+    def set_frame_acceleration(t):
+        a = float(acceleration[min(max(int(round(t / step)), 0), last)])
+        if a != current[0]:
+            current[0] = a
+            for load in loads:
+                set_load(load, "loadVector", [-a, 0.0, 0.0])
+
+    return set_frame_acceleration

@@ -12,6 +12,7 @@ import numpy as np
 from monorail_exu.config.case import Case
 from monorail_exu.inputs.beam import beam_features
 from monorail_exu.inputs.excitation import tabulate_inputs
+from monorail_exu.inputs.motion import Motion
 from monorail_exu.inputs.profile_csv import read_profile_csv
 from monorail_exu.inputs.track_surfaces import build_track_surfaces
 from monorail_exu.inputs.wheels import Harmonic, resolve_harmonics
@@ -50,7 +51,7 @@ def case_harmonics(case: Case, tyres=None) -> list[Harmonic]:
                              circumferences=[2 * np.pi * t.rolling_radius for t in driving])
 
 
-def track_surfaces_for(case: Case, speed: float, total_s: float):
+def track_surfaces_for(case: Case, speed: float, total_s: float, distance_m: float | None = None):
     """Beam surfaces covering every tyre's path during the run (None: smooth beam).
 
     Parameters
@@ -59,6 +60,8 @@ def track_surfaces_for(case: Case, speed: float, total_s: float):
         m/s.
     total_s : float
         Simulated time, s.
+    distance_m : float, optional
+        Distance the car travels in the run, m (default ``speed * total_s``; a speed profile's).
     """
     tr = case.track
     if tr.shaker is not None or (tr.scale == 0 and tr.profile_csv is None):
@@ -66,7 +69,8 @@ def track_surfaces_for(case: Case, speed: float, total_s: float):
     tyres = tyre_layout(case.vehicle)
     xs = [t.contact[0] for t in tyres]
     start = tr.start_position_m + min(xs) - 1.0
-    length = speed * total_s + (max(xs) - min(xs)) + 2.0
+    travelled = speed * total_s if distance_m is None else distance_m
+    length = travelled + (max(xs) - min(xs)) + 2.0
     profile = read_profile_csv(case.profile_path) if tr.profile_csv else None
     return build_track_surfaces(length, tr.seed, track_class=tr.track_class,
                                 wavelength_band_m=tuple(tr.wavelength_band_m), scale=tr.scale,
@@ -80,14 +84,22 @@ def ramp_duration(case: Case) -> float:
     return min(case.run.run_in_s / 2.0, 2.0)
 
 
-def model_for_case(case: Case, speed_kmh: float, duration_s: float | None = None) -> Model:
+def case_motion(case: Case, time: np.ndarray, speed_kmh: float | None = None) -> Motion:
+    """The vehicle's motion on the grid ``time`` (s): constant ``speed_kmh``, or (None) the case's
+    ``run.speed_profile`` started after the run-in (:meth:`Motion.from_profile`)."""
+    if speed_kmh is not None:
+        return Motion.constant(speed_kmh / 3.6, time)
+    return Motion.from_profile(case.run.speed_profile, time, start_s=case.run.run_in_s)
+
+
+def model_for_case(case: Case, speed_kmh: float | None, duration_s: float | None = None) -> Model:
     """The case's vehicle (worn tyres included) built at one speed in static equilibrium.
 
     Parameters
     ----------
     case : Case
-    speed_kmh : float
-        Constant running speed, km/h.
+    speed_kmh : float or None
+        Constant running speed, km/h; None: the case's speed profile (needs ``duration_s``).
     duration_s : float, optional
         Simulated time, s: the case's excitation (track irregularity or measured
         profile, wheel out-of-round by either method, shaker, beam span and local
@@ -101,21 +113,25 @@ def model_for_case(case: Case, speed_kmh: float, duration_s: float | None = None
     """
     step = case.solver.step_s
     tyres = case_tyres(case)
-    speed = speed_kmh / 3.6
     if duration_s is None:
+        speed = speed_kmh / 3.6
         time = np.arange(STATIC_STEPS + 1) * step
         inputs = tabulate_inputs(tyres, speed, time, step)
         return build_model(case.vehicle, speed_kmh, inputs, record_forces=False, tyre_specs=tyres)
     time = np.arange(int(round(duration_s / step)) + 1) * step
+    motion = case_motion(case, time, speed_kmh)
+    speed = motion.reference_speed
+    travelled = float(motion.distance[-1]) if motion.varying else None
     harmonics = case_harmonics(case, tyres)
     method1 = case.wheels.method == "equivalent_irregularity"
     shaker = case.track.shaker
     ramp_s = ramp_duration(case)
     inputs = tabulate_inputs(
-        tyres, speed, time, step, track_surfaces_for(case, speed, duration_s),
+        tyres, speed, time, step, track_surfaces_for(case, speed, duration_s, travelled),
         x_start=case.track.start_position_m, ramp_s=ramp_s, harmonics=harmonics,
         equivalent_irregularity=method1,
         shaker=(shaker.frequencies_hz, shaker.amplitude_mm * 1e-3) if shaker else None,
-        beam=beam_features(case.track))
-    return build_model(case.vehicle, speed_kmh, inputs, harmonics=harmonics, radius_deviation=not method1,
-                       ramp_s=ramp_s, tyre_specs=tyres)
+        beam=beam_features(case.track), motion=motion)
+    return build_model(case.vehicle, speed * 3.6 if speed_kmh is None else speed_kmh, inputs, harmonics=harmonics,
+                       radius_deviation=not method1, ramp_s=ramp_s, tyre_specs=tyres, motion=motion)
+

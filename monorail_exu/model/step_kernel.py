@@ -28,16 +28,17 @@ from monorail_exu.model.jit import njit
 # integer header: sizes and flags, then offsets of the sections
 (N, ND, NQ, NLAG, NLAT, NT, NH, RADIUS_DEV, GAIN, RECORD, SPIN0, LAG0,
  I_LTG, I_DRIVING, I_LAT, I_LON, I_HTYRE, I_RATES, I_DISP, I_MAP,
- F_RATES, F_DISP, F_MAP, F_TYRE, F_DRIVE, F_LAG, F_HARM, HEADER) = range(28)
+ F_RATES, F_DISP, F_MAP, F_TYRE, F_DRIVE, F_LAG, F_HARM, VARYING, HEADER) = range(29)
 # float header: scalars
 SPEED, STEP, RAMP = range(3)
 # per-tyre rows of the F_TYRE section (each n long)
 DELTA0, K, C, U_MAX, DU, THIRD_C_ALPHA, TYRE_ROWS = range(7)
 # per-driving-tyre rows of the F_DRIVE section (each nd long)
-V_OVER_R, SAFE_C_SLIP, HAS_SLIP, GAIN_D, R_ROLL, DRIVE_ROWS = range(6)
+V_OVER_R, SAFE_C_SLIP, HAS_SLIP, GAIN_D, R_ROLL, SPIN_LOAD, DRIVE_ROWS = range(7)
 
 
-def pack_step_constants(tyres, force_map, ltg, step, ramp_s, harmonics, radius_deviation, n_t, record):
+def pack_step_constants(tyres, force_map, ltg, step, ramp_s, harmonics, radius_deviation, n_t, record,
+                        spin_load=None):
     """The kernel's constants as one float and one integer array.
 
     Parameters
@@ -57,6 +58,10 @@ def pack_step_constants(tyres, force_map, ltg, step, ramp_s, harmonics, radius_d
         Rows of the input tables.
     record : bool
         Whether the kernel records normal force and deflection.
+    spin_load : ndarray, shape (n_driving,), optional
+        A run at varying speed (:mod:`monorail_exu.model.traction`): generalized force on each
+        driving tyre's spin coordinate per unit acceleration, N m / (m/s^2); the kernel then
+        reads speed, distance and acceleration from the table's last three columns.
 
     Returns
     -------
@@ -68,7 +73,8 @@ def pack_step_constants(tyres, force_map, ltg, step, ramp_s, harmonics, radius_d
     nd = len(d)
     gain = np.array([x.effective_radius_gain for x in tyres.tyres])[d] if nd else np.zeros(0)
     per_tyre = np.vstack([tyres.delta0, tyres.k, tyres.c, tyres.u_max, tyres._du, tyres._third_c_alpha])
-    per_driving = np.vstack([tyres._v_over_r, tyres._safe_c_slip, tyres._has_slip, gain, tyres.r_roll[d]])
+    spin = np.zeros(nd) if spin_load is None else np.asarray(spin_load, dtype=float)
+    per_driving = np.vstack([tyres._v_over_r, tyres._safe_c_slip, tyres._has_slip, gain, tyres.r_roll[d], spin])
     per_lag = np.concatenate([tyres._lag_sigma, tyres._lag_scale])
     used = list(harmonics) if radius_deviation else []
     harm = np.array([[h.order, h.amplitude, h.phase] for h in used], dtype=float).reshape(-1, 3)
@@ -79,7 +85,7 @@ def pack_step_constants(tyres, force_map, ltg, step, ramp_s, harmonics, radius_d
                     np.array([h.tyre for h in used], dtype=np.int64), rates[1], disp[1], fmap[1]]
     ints = np.zeros(HEADER, dtype=np.int64)
     ints[[N, ND, NQ, NLAG, NLAT, NT, NH]] = n, nd, nq, tyres.n_lag, len(tyres.lag_lat), n_t, len(used)
-    ints[[RADIUS_DEV, GAIN, RECORD]] = bool(used), not np.all(gain == 1.0), record
+    ints[[RADIUS_DEV, GAIN, RECORD, VARYING]] = bool(used), not np.all(gain == 1.0), record, spin_load is not None
     ints[SPIN0], ints[LAG0] = 6 * tyres.n_bogies, tyres.lag.start
     floats = []
     at = 0
@@ -139,8 +145,10 @@ def tyre_step(q_all, qd_all, qdd_all, t, clock, fc, ic, table, force, record):
         smaller step comes with t not beyond the last call's).
     fc, ic : ndarray
         Packed constants (:func:`pack_step_constants`).
-    table : ndarray, shape (n_t, 2 n)
-        Surface displacement (m) and its rate (m/s) along each tyre's normal on the step grid.
+    table : ndarray, shape (n_t, 2 n) or (n_t, 2 n + 3)
+        Surface displacement (m) and its rate (m/s) along each tyre's normal on the step grid;
+        in a run at varying speed also the speed v (m/s), the distance travelled s (m) and the
+        acceleration a (m/s^2) (:meth:`monorail_exu.inputs.motion.Motion.table`).
     force : ndarray, shape (n_q,)
         Output: Q(q*, q*', u) + K q* + C q*' (N, N m).
     record : ndarray, shape (2, n_t, n)
@@ -148,6 +156,7 @@ def tyre_step(q_all, qd_all, qdd_all, t, clock, fc, ic, table, force, record):
     """
     n, nd, nq, n_lag, n_lat = ic[N], ic[ND], ic[NQ], ic[NLAG], ic[NLAT]
     speed, step = fc[SPEED], fc[STEP]
+    varying = ic[VARYING]
     t_n = clock[0] if t > clock[0] else clock[1]
     clock[0], clock[1] = t, t_n
     h = t - t_n
@@ -166,17 +175,24 @@ def tyre_step(q_all, qd_all, qdd_all, t, clock, fc, ic, table, force, record):
     s = t / step
     i = int(np.rint(s))
     last = ic[NT] - 1
+    travelled, accel = speed * t, 0.0
     if abs(s - i) < 1e-6:
         i = min(max(i, 0), last)
         for k in range(n):
             u[k] = table[i, k]
             ud[k] = table[i, n + k]
+        if varying:
+            speed, travelled, accel = table[i, 2 * n], table[i, 2 * n + 1], table[i, 2 * n + 2]
     else:
         i0 = min(max(int(math.floor(s)), 0), last - 1)
         w = min(max(s - i0, 0.0), 1.0)
         for k in range(n):
             u[k] = (1 - w) * table[i0, k] + w * table[i0 + 1, k]
             ud[k] = (1 - w) * table[i0, n + k] + w * table[i0 + 1, n + k]
+        if varying:
+            speed = (1 - w) * table[i0, 2 * n] + w * table[i0 + 1, 2 * n]
+            travelled = (1 - w) * table[i0, 2 * n + 1] + w * table[i0 + 1, 2 * n + 1]
+            accel = (1 - w) * table[i0, 2 * n + 2] + w * table[i0 + 1, 2 * n + 2]
     fd = ic[F_DRIVE]
     drv = ic[I_DRIVING]
     # method 2: the radius deviation at the spin angle, faded in
@@ -194,7 +210,7 @@ def tyre_step(q_all, qd_all, qdd_all, t, clock, fc, ic, table, force, record):
         for m in range(ic[NH]):
             j = ic[ic[I_HTYRE] + m]
             order, amplitude, phase = fc[ic[F_HARM] + 3 * m], fc[ic[F_HARM] + 3 * m + 1], fc[ic[F_HARM] + 3 * m + 2]
-            arg = order * (speed * t / fc[fd + R_ROLL * nd + j] + q[ic[SPIN0] + j]) + phase
+            arg = order * (travelled / fc[fd + R_ROLL * nd + j] + q[ic[SPIN0] + j]) + phase
             r[j] += amplitude * math.cos(arg)
             rt[j] -= amplitude * order * math.sin(arg)
         for j in range(nd):
@@ -224,7 +240,7 @@ def tyre_step(q_all, qd_all, qdd_all, t, clock, fc, ic, table, force, record):
     # slips: instantaneous (tan_a0, kappa0) and those entering the law (lagged where sigma > 0)
     tan_a0 = np.empty(n)
     for k in range(n):
-        tan_a0[k] = rates[n + k] + disp[n + k]
+        tan_a0[k] = rates[n + k] + disp[n + k] if not varying else rates[n + k] * (fc[SPEED] / speed) + disp[n + k]
     kappa0 = np.empty(nd)
     for j in range(nd):
         dj = ic[drv + j]
@@ -233,7 +249,8 @@ def tyre_step(q_all, qd_all, qdd_all, t, clock, fc, ic, table, force, record):
             radius = fc[fd + GAIN_D * nd + j] * radius
             if ic[RADIUS_DEV]:
                 radius += (1.0 - fc[fd + GAIN_D * nd + j]) * dR[dj]
-        v_sx = rates[2 * n + j] - (fc[fd + V_OVER_R * nd + j] + rates[2 * n + nd + j]) * radius
+        v_over_r = fc[fd + V_OVER_R * nd + j] if not varying else speed / fc[fd + R_ROLL * nd + j]
+        v_sx = rates[2 * n + j] - (v_over_r + rates[2 * n + nd + j]) * radius
         kappa0[j] = v_sx * (-1.0 / speed)
     tan_a = tan_a0.copy()
     kappa = kappa0.copy()
@@ -267,6 +284,9 @@ def tyre_step(q_all, qd_all, qdd_all, t, clock, fc, ic, table, force, record):
         sl = tan_a0[ic[ic[I_LAT] + m]] if m < n_lat else kappa0[ic[ic[I_LON] + m - n_lat]]
         sigma = fc[fl + m]
         force[c] += fc[fl + n_lag + m] * (speed * sl - qd[c] - (speed / sigma) * q[c])
+    if varying:   # traction or braking: the drive torque less the nominal spin's inertia
+        for j in range(nd):
+            force[ic[SPIN0] + j] += accel * fc[fd + SPIN_LOAD * nd + j]
     if ic[RECORD]:
         i = int(np.rint(t / step))
         if 0 <= i < ic[NT]:

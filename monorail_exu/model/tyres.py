@@ -188,10 +188,10 @@ class RollingTyreSet:
         return J_n, J_s, G_s, J_x
 
     # -- the constitutive law --------------------------------------------------------
-    def contact_forces(self, q, qd, u, ud, dR=None, dRd=None):
-        return self.forces_and_slips(q, qd, u, ud, dR, dRd)[:4]
+    def contact_forces(self, q, qd, u, ud, dR=None, dRd=None, v=None):
+        return self.forces_and_slips(q, qd, u, ud, dR, dRd, v)[:4]
 
-    def forces_and_slips(self, q, qd, u, ud, dR=None, dRd=None):
+    def forces_and_slips(self, q, qd, u, ud, dR=None, dRd=None, v=None):
         """Normal, lateral and longitudinal force of every tyre.
 
         Parameters
@@ -202,6 +202,9 @@ class RollingTyreSet:
             Beam surface displacement along each tyre's outward normal, m, and its rate, m/s.
         dR, dRd : ndarray, shape (n,), optional
             Radius deviation of each tyre at its current contact angle, m, and its rate, m/s.
+        v : float, optional
+            The running speed now, m/s, in a run at varying speed (default: :attr:`speed`): the
+            slips' reference speed and the driving tyres' nominal spin v / R.
 
         Returns
         -------
@@ -227,7 +230,7 @@ class RollingTyreSet:
         f_n = self.k * delta
         f_n += self.c * ddelta
         f_n[(f_n < 0.0) | (delta <= 0.0)] = 0.0
-        tan_a = rates[n:2 * n] + disp[n:]
+        tan_a = rates[n:2 * n] + disp[n:] if v is None else rates[n:2 * n] * (self.speed / v) + disp[n:]
         # longitudinal slip; R_e - (R - delta0) = g (d_n - u) + (1 - g) dR
         d = self._d
         radius = d_n[d] - u[d]
@@ -235,8 +238,9 @@ class RollingTyreSet:
             radius = self._gain * radius
             if dR is not None:
                 radius += (1.0 - self._gain) * dR[d]
-        v_sx = rates[2 * n:2 * n + nd] - (self._v_over_r + rates[2 * n + nd:2 * n + 2 * nd]) * radius
-        kappa = v_sx * (-1.0 / self.speed)
+        v_over_r = self._v_over_r if v is None else v / self._r_d
+        v_sx = rates[2 * n:2 * n + nd] - (v_over_r + rates[2 * n + nd:2 * n + 2 * nd]) * radius
+        kappa = v_sx * (-1.0 / (self.speed if v is None else v))
         tan_a0, kappa0 = tan_a, kappa
         if self.n_lag:
             e = q[self.lag] / self._lag_sigma
@@ -261,11 +265,12 @@ class RollingTyreSet:
         f_x = np.sign(kappa) * ufd * g * self._has_slip
         return f_n, f_s, f_x, delta, tan_a0, kappa0
 
-    def lag_forces(self, q, qd, tan_a, kappa):
+    def lag_forces(self, q, qd, tan_a, kappa, v=None):
         """Generalized forces on the lag states, shape (n_lag,): C / sigma times
-        (v slip - de/dt - (v / sigma) e), zero along the solution (massless coordinates)."""
+        (v slip - de/dt - (v / sigma) e), zero along the solution (massless coordinates);
+        ``v`` the running speed now, m/s (default :attr:`speed`)."""
         slip = np.concatenate([tan_a[self.lag_lat], kappa[self._lon_in_d]])
-        v = self.speed
+        v = self.speed if v is None else v
         e, ed = q[self.lag], qd[self.lag]
         return self._lag_scale * (v * slip - ed - (v / self._lag_sigma) * e)
 
@@ -273,12 +278,13 @@ class RollingTyreSet:
         """Generalized forces on q of the given tyre forces (virtual power)."""
         return self.force_matrix @ np.concatenate((f_n, f_s, f_x))
 
-    def forces(self, q, qd, u, ud, dR=None, dRd=None):
-        """Exact generalized tyre forces at (q, qd) and the inputs, shape (n_q,)."""
-        f_n, f_s, f_x, _, tan_a, kappa = self.forces_and_slips(q, qd, u, ud, dR, dRd)
+    def forces(self, q, qd, u, ud, dR=None, dRd=None, v=None):
+        """Exact generalized tyre forces at (q, qd) and the inputs, shape (n_q,); ``v`` the
+        running speed now, m/s (default :attr:`speed`)."""
+        f_n, f_s, f_x, _, tan_a, kappa = self.forces_and_slips(q, qd, u, ud, dR, dRd, v)
         out = self.generalized_forces(f_n, f_s, f_x)
         if self.n_lag:
-            out[self.lag] += self.lag_forces(q, qd, tan_a, kappa)
+            out[self.lag] += self.lag_forces(q, qd, tan_a, kappa, v)
         return out
 
     def linearization(self):

@@ -18,6 +18,7 @@ from monorail_exu.files.measurement import write_measurement
 from monorail_exu.files.plain import write_json, write_yaml
 from monorail_exu.files.results import check_target, staged_folder
 from monorail_exu.files.tables import write_columns
+from monorail_exu.inputs.motion import Motion
 from monorail_exu.model.from_case import model_for_case, track_surfaces_for
 from monorail_exu.model.solver import SolverSettings, solve, to_response
 from monorail_exu.response import Response
@@ -113,9 +114,18 @@ def progress_bar(total_s: float, desc: str, enabled: bool):
     return tqdm(total=round(total_s), unit="s sim", desc=desc, leave=False, disable=None if enabled else True)
 
 
-def run_file_name(speed_kmh: float) -> str:
-    """CSV file name of the run at one speed: ``run_60kmh.csv``."""
-    return f"run_{speed_kmh:g}kmh.csv"
+#: CSV file name of the one run of a case with ``run.speed_profile``.
+PROFILE_RUN_NAME = "run_profile.csv"
+
+
+def run_file_name(speed_kmh: float | None) -> str:
+    """CSV file name of the run at one speed: ``run_60kmh.csv``; None (the speed profile): ``run_profile.csv``."""
+    return PROFILE_RUN_NAME if speed_kmh is None else f"run_{speed_kmh:g}kmh.csv"
+
+
+def run_speeds(case: Case) -> list[float | None]:
+    """The speeds of a case's runs, km/h: ``run.speeds_kmh``, or ``[None]``, the one run of its speed profile."""
+    return list(case.run.speeds_kmh) if case.run.speeds_kmh is not None else [None]
 
 
 def check_case(case: Case) -> None:
@@ -133,42 +143,71 @@ def check_case(case: Case) -> None:
     if case.track.profile_csv is None:
         return
     total = case.run.run_in_s + case.run.duration_s + TAIL_S
+    if case.run.speeds_kmh is None:
+        run = Motion.from_profile(case.run.speed_profile, np.array([total]), start_s=case.run.run_in_s)
+        track_surfaces_for(case, run.reference_speed, total, distance_m=float(run.distance[0]))
+        return
     for speed in case.run.speeds_kmh:
         track_surfaces_for(case, speed / 3.6, total)
 
 
-def simulate_run(case: Case, speed_kmh: float, progress=None) -> RunResult:
+def simulate_run(case: Case, speed_kmh: float | None, progress=None) -> RunResult:
     """Simulate one speed of a case from static equilibrium.
 
     Parameters
     ----------
     case : Case
-    speed_kmh : float
-        Constant running speed, km/h.
+    speed_kmh : float or None
+        Constant running speed, km/h; None: the case's ``run.speed_profile`` (the run-in at its
+        first speed, the record spanning the profile). The response's ``speed_kmh`` is then the
+        record's mean speed (distance over time) and ``metadata["speed_kmh"]`` the speed at each
+        output sample, km/h.
     progress : callable, optional
         Called with the simulated time (s) about once per simulated second.
     """
-    speed = speed_kmh / 3.6
     run, sol = case.run, case.solver
     settings = SolverSettings(sol.step_s, sol.spectral_radius, sol.newton, sol.newton_tolerance)
     total = run.run_in_s + run.duration_s + TAIL_S
     n_steps = int(round(total / settings.step_s))
     model = model_for_case(case, speed_kmh, duration_s=total)
     model.progress = progress
-    log.info("%s: %g km/h, %d steps of %g s", case.name, speed_kmh, n_steps, settings.step_s)
+    log.info("%s: %s, %d steps of %g s", case.name, "speed profile" if speed_kmh is None else f"{speed_kmh:g} km/h",
+             n_steps, settings.step_s)
     solution = solve(model, settings, n_steps * settings.step_s, record_start_s=run.run_in_s,
                      record_s=run.duration_s)
     circumference = float(np.mean(model.rolling_circumference))
     name = run_file_name(speed_kmh)
     metadata = {"rolling_circumference_m": circumference,
-                "rolling_circumferences_m": [float(c) for c in model.rolling_circumference],
-                "start_position_m": case.track.start_position_m + speed * run.run_in_s}
+                "rolling_circumferences_m": [float(c) for c in model.rolling_circumference]}
+    if speed_kmh is None:
+        speed_kmh, metadata = _varying_speed_record(model.motion, run, metadata)
+    metadata["start_position_m"] = case.track.start_position_m + (
+        speed_kmh / 3.6 * run.run_in_s if model.motion is None else model.motion.distance_at(run.run_in_s))
     response = to_response(solution, speed_kmh, run.sample_rate_hz, run.run_in_s, run.duration_s, name, metadata)
+    if model.motion is not None:
+        _add_frame_acceleration(response, model.motion, run.run_in_s)
     forces, liftoff = _forces_at_output(model, solution, run.sample_rate_hz, run.run_in_s, run.duration_s)
     safety = _running_safety(model, solution, run.run_in_s, run.duration_s)
     result = RunResult(response, forces, liftoff, circumference, solution.wall_s, n_steps * settings.step_s, safety)
     _warn_tyres_off_beam(case, result)
     return result
+
+
+def _varying_speed_record(motion, run, metadata: dict) -> tuple[float, dict]:
+    """Mean speed over the record (km/h) and the metadata of a run at varying speed: ``speed_kmh``,
+    the speed at each output sample (km/h), and ``speed_profile`` True."""
+    t_out = run.run_in_s + np.arange(int(round(run.duration_s * run.sample_rate_hz))) / run.sample_rate_hz
+    mean = motion.mean_speed(run.run_in_s, run.duration_s) * 3.6
+    return mean, {**metadata, "speed_profile": True, "speed_kmh": np.interp(t_out, motion.time, motion.speed) * 3.6}
+
+
+def _add_frame_acceleration(response: Response, motion, t_start: float) -> None:
+    """Make the longitudinal channels absolute accelerations, as an accelerometer measures them:
+    the sensors give them relative to the moving frame, which accelerates at a(t) along x."""
+    a = np.interp(t_start + response.time, motion.time, motion.acceleration)
+    for name in response.channels:
+        if name.endswith("_x"):
+            response.channels[name] = response.channels[name] + a
 
 
 def _warn_tyres_off_beam(case: Case, result: RunResult) -> None:
@@ -245,6 +284,10 @@ def case_metrics(case: Case, runs: list[RunResult]) -> dict:
                  "tyre_liftoff_s": {k: round(v, 4) for k, v in r.liftoff_s.items()},
                  "tyre_liftoff_share": {k: round(v, 4) for k, v in r.liftoff_share.items()},
                  "tyres_off_beam_warning": bool(r.tyres_off_beam)}
+        if r.response.metadata.get("speed_profile"):
+            speed = r.response.metadata["speed_kmh"]
+            entry.update({"speed_profile": True, "speed_min_kmh": round(float(np.min(speed)), 4),
+                          "speed_max_kmh": round(float(np.max(speed)), 4)})
         entry.update(run_metrics(r.response))
         entry["safety"] = {**r.safety,
                            "sperling_line_share": line_share_by_channel(r.response, r.rolling_circumference_m)}
@@ -301,11 +344,12 @@ def run_case(case: Case, out: str | Path | None = None, force: bool = False, pro
     check_case(case)
     if write:
         check_target(out, force)
-    total = len(case.run.speeds_kmh) * (case.run.run_in_s + case.run.duration_s + TAIL_S)
+    speeds = run_speeds(case)
+    total = len(speeds) * (case.run.run_in_s + case.run.duration_s + TAIL_S)
     runs = []
     with progress_bar(total, case.name, progress) as bar:
-        for speed in case.run.speeds_kmh:
-            bar.set_postfix_str(f"{speed:g} km/h")
+        for speed in speeds:
+            bar.set_postfix_str("speed profile" if speed is None else f"{speed:g} km/h")
             done_before = bar.n
             runs.append(simulate_run(case, speed, progress=lambda t, b=bar, d=done_before: b.update(
                 max(0, round(d + t) - b.n))))

@@ -114,3 +114,56 @@ def test_a_retried_step_restarts_from_the_state_time():
     expected = reference(tyres, K, C, q_p, qd_p, zero, zero, None, None)[0]
     assert np.max(np.abs(retried - expected)) <= 1e-10 * np.max(np.abs(expected))
     assert not np.allclose(first, retried)
+
+
+@pytest.mark.parametrize("sigma, gain, method2", [(0.0, 1.0, True), (0.25, 0.6, True), (0.25, 1.0, False)])
+def test_kernel_equals_numpy_law_at_varying_speed(sigma, gain, method2):
+    """A run at varying speed: the kernel reads v(t), s(t) and a(t) from the table's last columns; the
+    numpy law at v(t), the radius deviation at the angle s(t) / R, the spin load a(t) times its gain."""
+    tyres = tyre_set(sigma, gain)
+    rng = np.random.default_rng(11)
+    K, C = tyres.linearization()
+    ltg = np.arange(3, 3 + tyres.n_q)
+    time = np.arange(N_T) * STEP
+    u_table = rng.normal(size=(N_T, tyres.n)) * 0.012
+    ud_table = rng.normal(size=(N_T, tyres.n)) * 0.3
+    motion = np.column_stack([V * rng.uniform(0.5, 1.3, N_T), 40.0 + rng.uniform(0, 3, N_T).cumsum(),
+                              rng.normal(size=N_T)])
+    spin_load = rng.uniform(1e4, 2e4, tyres.n_spin)
+    ramp_s = 0.03
+    floats, ints = pack_step_constants(tyres, np.hstack([tyres.force_matrix, K, C]), ltg, STEP, ramp_s, HARMONICS,
+                                       method2, N_T, True, spin_load)
+    table = np.hstack([u_table, ud_table, motion])
+    inputs = TyreInputs(time, STEP, u_table, ud_table)
+    along = TyreInputs(time, STEP, motion, motion)   # the same interpolation for v, s, a
+    record = np.zeros((2, N_T, tyres.n))
+    force = np.zeros(tyres.n_q)
+    spin = slice(6 * tyres.n_bogies, 6 * tyres.n_bogies + tyres.n_spin)
+    for trial in range(40):
+        q, qd, qdd = random_state(tyres, rng)
+        t = float(rng.uniform(0.0, time[-1])) if trial % 2 else float(time[trial % N_T])
+        t_n = t - STEP * rng.uniform(0.2, 1.0)
+        clock = np.array([t_n, t_n])
+        pad = rng.normal(size=3)
+        tyre_step(np.concatenate([pad, q]), np.concatenate([pad, qd]), np.concatenate([pad, qdd]), t, clock,
+                  floats, ints, table, force, record)
+        h = t - t_n
+        q_p, qd_p = q + h * qd + (0.5 * h * h) * qdd, qd + h * qdd
+        u, ud = inputs.at(t)
+        v, s, a = along.at(t)[0]
+        dR = dRd = None
+        if method2:
+            w, wd = ramp(np.array([t]), ramp_s)
+            r_roll = tyres.r_roll[tyres.driving]
+            r, rt = harmonic_sum(HARMONICS, tyres.n_spin, s / r_roll + q_p[spin])
+            dR, dRd = np.zeros(tyres.n), np.zeros(tyres.n)
+            dR[tyres.driving] = w[0] * r
+            dRd[tyres.driving] = wd[0] * r + w[0] * rt * (v / r_roll + qd_p[spin])
+        expected = tyres.forces(q_p, qd_p, u, ud, dR, dRd, v=v) + K @ q_p + C @ qd_p
+        expected[spin] += a * spin_load
+        assert np.max(np.abs(force - expected)) <= 1e-10 * np.max(np.abs(expected))
+        f_n = tyres.forces_and_slips(q_p, qd_p, u, ud, dR, dRd, v=v)[0]
+        np.testing.assert_allclose(record[0, int(round(t / STEP))], f_n, rtol=1e-10, atol=1e-10 * f_n.max())
+        # the speed matters: the law at the reference speed differs
+        assert np.max(np.abs(force - expected)) < 1e-3 * np.max(np.abs(
+            tyres.forces(q_p, qd_p, u, ud, dR, dRd) + K @ q_p + C @ qd_p - expected))

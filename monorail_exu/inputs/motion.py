@@ -1,0 +1,122 @@
+"""The vehicle's motion along the track: travelled distance, speed and acceleration on the step grid.
+
+One concept for everything that depends on how far and how fast the car has gone: the
+surface inputs (tyre i sees the surface at x_start + s(t) + a_i), the wheels' rolling
+angle s(t) / R, the tyres' slip kinematics and slip damping (v(t)), the drive torque and
+the frame's inertial load (a(t)).
+
+A run at constant speed v has s = v t, a = 0. A speed profile (the case key
+``run.speed_profile``: points (t_k, v_k), linear between them) is run as follows: the
+run-in is driven at the profile's first speed, the profile starts when the record starts
+(t = run-in) and the tail after the record holds its last speed. Within a segment the
+speed is linear, so the acceleration is the segment's slope (constant; it jumps at the
+profile's points) and the distance is the exact integral of the speed,
+s(t) = s_k + v_k (t - t_k) + a_k (t - t_k)^2 / 2.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+
+@dataclass(frozen=True)
+class Motion:
+    """The car centre's motion on the step grid.
+
+    Attributes
+    ----------
+    time : ndarray, shape (n_t,)
+        The step grid, s.
+    distance : ndarray, shape (n_t,)
+        Distance travelled by the car centre since t = 0, m.
+    speed : ndarray, shape (n_t,)
+        Running speed, m/s (> 0).
+    acceleration : ndarray, shape (n_t,)
+        Longitudinal acceleration, m/s^2 (the slope of the speed on the segment that starts at
+        or before each grid time).
+    constant_speed : float or None
+        The speed, m/s, of a run at constant speed; None for a speed profile.
+    knots : ndarray, shape (k, 2)
+        Simulated time (s) and speed (m/s) of the profile's points (run-in included); one point
+        for a constant speed.
+    """
+
+    time: np.ndarray
+    distance: np.ndarray
+    speed: np.ndarray
+    acceleration: np.ndarray
+    constant_speed: float | None
+    knots: np.ndarray
+
+    @classmethod
+    def constant(cls, speed: float, time: np.ndarray) -> Motion:
+        """Constant speed ``speed`` (m/s) on the grid ``time`` (s): s = v t exactly as the inputs had it."""
+        time = np.asarray(time, dtype=float)
+        if not speed > 0:
+            raise ValueError("speed must be positive")
+        return cls(time, speed * time, np.full(time.shape, float(speed)), np.zeros(time.shape), float(speed),
+                   np.array([[0.0, float(speed)]]))
+
+    @classmethod
+    def from_profile(cls, points_kmh, time: np.ndarray, start_s: float = 0.0) -> Motion:
+        """A speed profile, linear between its points, starting at simulated time ``start_s``.
+
+        Parameters
+        ----------
+        points_kmh : sequence of (time_s, speed_kmh)
+            The profile's points: time from the profile's start (the first is 0), s, strictly
+            increasing, and speed, km/h (> 0).
+        time : ndarray
+            The step grid, s.
+        start_s : float
+            Simulated time at which the profile starts (the run-in), s; before it the speed is
+            the profile's first, after its last point its last.
+        """
+        pts = np.asarray(points_kmh, dtype=float).reshape(-1, 2)
+        if len(pts) < 2 or pts[0, 0] != 0.0 or np.any(np.diff(pts[:, 0]) <= 0) or np.any(pts[:, 1] <= 0):
+            raise ValueError("a speed profile needs at least two points, times from 0 increasing, speeds > 0")
+        knots = np.column_stack([start_s + pts[:, 0], pts[:, 1] / 3.6])
+        if start_s > 0:
+            knots = np.vstack([[0.0, knots[0, 1]], knots])
+        time = np.asarray(time, dtype=float)
+        tk, vk = knots[:, 0], knots[:, 1]
+        slope = np.append(np.diff(vk) / np.diff(tk), 0.0)     # the last point holds its speed
+        sk = np.concatenate([[0.0], np.cumsum(0.5 * (vk[1:] + vk[:-1]) * np.diff(tk))])
+        k = np.clip(np.searchsorted(tk, time, side="right") - 1, 0, len(tk) - 1)
+        dt = time - tk[k]
+        speed = vk[k] + slope[k] * dt
+        distance = sk[k] + vk[k] * dt + 0.5 * slope[k] * dt * dt
+        return cls(time, distance, speed, slope[k], None, knots)
+
+    @property
+    def varying(self) -> bool:
+        """True for a speed profile."""
+        return self.constant_speed is None
+
+    @property
+    def reference_speed(self) -> float:
+        """The speed of the constant linearization, m/s: the constant speed, or the profile's lowest.
+
+        The tyre element's implicit damping matrix holds the slip damping C / v at this speed;
+        the explicit per-step remainder carries C / v(t) - C / v_ref, which at the lowest speed
+        is never an added damping (an explicitly integrated damping can go unstable), only a
+        part of the implicit one taken back.
+        """
+        return self.constant_speed if self.constant_speed is not None else float(np.min(self.knots[:, 1]))
+
+    def distance_at(self, t: float) -> float:
+        """Distance travelled at time t, s (m); v t for a constant speed."""
+        if self.constant_speed is not None:
+            return self.constant_speed * t
+        return float(np.interp(t, self.time, self.distance))
+
+    def mean_speed(self, t_start: float, duration: float) -> float:
+        """Mean speed over [t_start, t_start + duration], m/s (distance over time)."""
+        if self.constant_speed is not None:
+            return self.constant_speed
+        return (self.distance_at(t_start + duration) - self.distance_at(t_start)) / duration
+
+    def table(self) -> np.ndarray:
+        """Columns speed (m/s), distance (m) and acceleration (m/s^2) on the grid, shape (n_t, 3)."""
+        return np.column_stack([self.speed, self.distance, self.acceleration])
