@@ -1,0 +1,123 @@
+"""Runs at varying speed (``run.speed_profile``) against independent answers: the traction force a
+steady acceleration needs (M a), the quasi-static pitch and load transfer of the planar vehicle
+(spring stiffnesses, CoG heights, wheelbases), a constant "profile" against the constant-speed
+run, and ramps against a 4x smaller step."""
+import numpy as np
+import pytest
+
+from monorail_exu.config.case import Case
+from monorail_exu.config.vehicle import load_vehicle
+from monorail_exu.model.from_case import model_for_case
+from monorail_exu.model.solver import SolverSettings, solve
+from monorail_exu.simulation.run import simulate_run
+
+
+def profile_case(profile, run_in=1.0, step=0.002, **sections) -> Case:
+    data = {"format": "monorail-case/1", "output": {"plots": False}, "solver": {"step_s": step},
+            "run": {"speed_profile": profile, "run_in_s": run_in}, **sections}
+    return Case.from_dict(data, "profile.yaml")
+
+
+def planar_quasi_static(vehicle, a):
+    """Quasi-static planar vehicle (x, z, pitch of car body and both bogies) in a steady acceleration a.
+
+    Loads: the frame's inertial load -m a at each CoG, the traction M a / 8 at each driving tyre's
+    contact (z = 0). Springs: air springs (shear and vertical) and traction links at their heights
+    between car body and bogie, the driving tyres' vertical stiffness to the ground. Returns the
+    displacements (car-body x the reference) and the load change of each axle, N.
+    """
+    L = vehicle.bogie.spacing
+    xb = [L / 2, -L / 2]
+    cog = [(0.0, vehicle.car_body.cog_height), (xb[0], vehicle.bogie.cog_height), (xb[1], vehicle.bogie.cog_height)]
+    K, F = np.zeros((9, 9)), np.zeros(9)
+
+    def row(body, px, pz, axis):   # displacement of a body point along x or z (small pitch)
+        g = np.zeros(9)
+        if body is not None:
+            X, Z = cog[body]
+            g[3 * body + (0 if axis == "x" else 1)] = 1.0
+            g[3 * body + 2] = pz - Z if axis == "x" else -(px - X)
+        return g
+
+    def spring(k, body_a, body_b, px, pz, axis):
+        g = row(body_b, px, pz, axis) - row(body_a, px, pz, axis)
+        K[:] += k * np.outer(g, g)
+
+    a_s, tl, dt = vehicle.air_spring, vehicle.traction_link, vehicle.driving_tyre
+    axles = [(b, xb[b - 1] + dx) for b in (1, 2) for dx in (dt.wheelbase / 2, -dt.wheelbase / 2)]
+    for b in (1, 2):
+        spring(a_s.per_bogie * a_s.longitudinal_stiffness, b, 0, xb[b - 1], a_s.height, "x")
+        spring(a_s.per_bogie * a_s.vertical_stiffness, b, 0, xb[b - 1], a_s.height, "z")
+        spring(tl.longitudinal_stiffness, b, 0, xb[b - 1], tl.height, "x")
+        F[:] -= vehicle.bogie.mass * a * row(b, xb[b - 1], vehicle.bogie.cog_height, "x")
+    for b, x in axles:
+        spring(2 * dt.vertical_stiffness, None, b, x, 0.0, "z")
+        F[:] += 2 * vehicle.total_mass * a / 8 * row(b, x, 0.0, "x")
+    F[:] -= vehicle.car_body.mass * a * row(0, 0.0, vehicle.car_body.cog_height, "x")
+    u = np.zeros(9)
+    u[1:] = np.linalg.solve(K[1:, 1:], F[1:])
+    return u, np.array([-2 * dt.vertical_stiffness * (row(b, x, 0.0, "z") @ u) for b, x in axles])
+
+
+@pytest.mark.parametrize("profile", [[[0, 30], [14, 70]], [[0, 70], [14, 30]]], ids=["accelerating", "braking"])
+def test_steady_acceleration_is_carried_by_the_driving_tyres(profile):
+    """8 s into a uniform acceleration (+-0.79 m/s^2): sum f_x = M a (1 %), car-body pitch and the
+    load moved between the axles of a bogie and between the bogies as the planar statics (5 %)."""
+    import exudyn as exu
+
+    case = profile_case(profile, track={"scale": 0.0})
+    end = 9.0
+    model = model_for_case(case, None, end + 1.0)
+    solve(model, SolverSettings(), end)
+    sd = model.mbs.systemData
+    ltg = model.tyre_coordinates
+    q, qd = np.asarray(sd.GetODE2Coordinates())[ltg], np.asarray(sd.GetODE2Coordinates_t())[ltg]
+    i = int(round(end / model.step))
+    v, a = model.motion.speed[i], model.motion.acceleration[i]
+    assert abs(a) == pytest.approx(40 / 3.6 / 14, rel=1e-9)
+    tyres = model.tyres
+    zero = np.zeros(tyres.n)
+    f_n, _, f_x, *_ = tyres.forces_and_slips(q, qd, zero, zero, v=v)
+    assert f_x.sum() == pytest.approx(case.vehicle.total_mass * a, rel=0.01)
+    u, axle = planar_quasi_static(load_vehicle(), a)
+    pitch = model.mbs.GetNodeOutput(model.body_nodes["carbody"], exu.OutputVariableType.Coordinates)[4]
+    assert pitch == pytest.approx(u[2], rel=0.05)
+    static = np.array([t.preload for t in tyres.tyres])
+    d = tyres.driving
+    order = [tyres.names.index(f"driving_{b}_{k}_{s}") for b in ("front", "rear") for k in (1, 2)
+             for s in ("left", "right")]
+    change = (f_n - static)[order].reshape(4, 2).sum(axis=1)   # front 1, front 2, rear 1, rear 2
+    assert len(d) == 8
+    within = [(change[1] - change[0]) / 2, (change[3] - change[2]) / 2]
+    between = (change[2:].sum() - change[:2].sum()) / 2
+    for got, want in zip(within, [(axle[1] - axle[0]) / 2, (axle[3] - axle[2]) / 2]):
+        assert got == pytest.approx(want, rel=0.05)
+    assert between == pytest.approx((axle[2:].sum() - axle[:2].sum()) / 2, rel=0.05)
+
+
+def test_a_constant_profile_is_the_constant_speed_run():
+    """[[0, 60], [10, 60]] through the varying-speed path (v(t), s(t) read from the table, frame loads,
+    drive torque) gives the 60 km/h run to 1e-9 of each channel's rms (method 2 reads the spin angle at s(t))."""
+    sections = {"track": {"seed": 3}, "wheels": {"method": "radius_deviation",
+                                                 "out_of_round": [{"order": 1, "amplitude_mm": 3.0}]}}
+    varying = simulate_run(profile_case([[0, 60], [10, 60]], run_in=2.0, **sections), None)
+    constant = Case.from_dict({"format": "monorail-case/1", "output": {"plots": False},
+                               "run": {"speeds_kmh": [60], "duration_s": 10.0, "run_in_s": 2.0}, **sections}, "c.yaml")
+    reference = simulate_run(constant, 60.0)
+    assert varying.response.speed_kmh == pytest.approx(60.0, rel=1e-12)
+    for name, x in reference.response.channels.items():
+        assert np.max(np.abs(varying.response.channels[name] - x)) <= 1e-9 * np.sqrt(np.mean(x * x)), name
+    for name in ("driving_front_1_left_normal_force", "driving_rear_2_right_normal_force"):
+        assert np.max(np.abs(varying.forces[name] - reference.forces[name])) <= 1e-9 * 4e4
+
+
+@pytest.mark.parametrize("profile", [[[0, 30], [10, 60]], [[0, 60], [10, 30]]], ids=["ramp", "braking"])
+def test_speed_profiles_converge_with_the_step(profile):
+    """A ramp 30 -> 60 km/h and a braking run 60 -> 30 km/h on a rough beam: the car-body and bogie
+    accelerations at 2 ms within 1 % of their rms of a run at 0.5 ms."""
+    runs = [simulate_run(profile_case(profile, run_in=2.0, step=h, track={"seed": 5}), None).response
+            for h in (0.002, 0.0005)]
+    for name in ("carbody_front_z", "carbody_rear_z", "carbody_front_x", "bogie_front_z", "bogie_rear_y"):
+        fine = runs[1].channels[name]
+        err = np.sqrt(np.mean((runs[0].channels[name] - fine) ** 2)) / np.sqrt(np.mean(fine ** 2))
+        assert err < 0.01, (name, err)
