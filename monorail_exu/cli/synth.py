@@ -48,7 +48,9 @@ def add_synth_parser(subparsers) -> argparse.ArgumentParser:
         g.add_argument(flag(key), dest=key, metavar="TEXT" if key in _TEXT_FLAGS else "X", help=text)
     g.add_argument("--in-phase", dest="in_phase", action="store_true", default=None,
                    help="wheel effects: all tyres in phase (default: a random phase per tyre)")
-    s.add_argument("--speeds", default="40,50,60", help="comma-separated speeds, km/h (default 40,50,60)")
+    s.add_argument("--speeds", default="40,50,60",
+                   help="comma-separated runs: constant speeds, km/h, or runs at varying speed ramp:FROM-TO, "
+                        "braking:FROM-TO, wander:SPEED (+-5 %%) (default 40,50,60)")
     s.add_argument("--single-run", action="store_true", help="one run only, at the first of --speeds")
     s.add_argument("--duration-s", default="30", help="recorded length per run, s (default 30, at least 10)")
     s.add_argument("--sample-rate-hz", default="200", help="sampling rate, Hz (default 200)")
@@ -97,6 +99,14 @@ def _inside(path: Path, folder: Path) -> bool:
     return path == folder or folder in path.parents
 
 
+def _speed_item(text: str):
+    """One item of --speeds: a speed in km/h, or a run at varying speed (ramp:30-60, braking:60-30, wander:60)."""
+    try:
+        return float(text)
+    except ValueError:
+        return text.strip()
+
+
 def synth_command(args) -> int:
     """``monorail-exu synth``: parse the flags, call :func:`synthesize`, write the truth."""
     parameters: dict[str, Any] = {}
@@ -106,10 +116,7 @@ def synth_command(args) -> int:
             parameters[key] = value if key in _TEXT_FLAGS else _float_arg(flag(key), value)
     if args.in_phase:
         parameters["in_phase"] = True
-    try:
-        speeds = [float(v) for v in args.speeds.split(",") if v.strip()]
-    except ValueError:
-        raise UsageError(f"--speeds: expected comma-separated km/h, e.g. 40,50,60 (got {args.speeds!r})") from None
+    speeds = [_speed_item(v) for v in args.speeds.split(",") if v.strip()]
     if args.single_run:
         speeds = speeds[:1]
     seed_text = str(args.seed).strip()

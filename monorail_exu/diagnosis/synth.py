@@ -46,6 +46,7 @@ import numpy as np
 
 from monorail_exu.diagnosis.effects import beam_span, flexible_mode, get_effect, local_defect, mismatch, wheel
 from monorail_exu.diagnosis.effects.base import flag, is_finite_number
+from monorail_exu.diagnosis.synth_speed import parse_run, recorded_stretch_m, speed_extremes_kmh
 from monorail_exu.errors import CaseError
 from monorail_exu.response import Response
 
@@ -250,8 +251,11 @@ def synthesize(effect: str, parameters: dict | None = None, speeds_kmh=(40, 50, 
         - ``local_defect``: ``position_m`` (track position, required; it must lie in
           the recorded stretch of at least one run), ``depth_mm`` (default 3,
           negative: a bump), ``length_m`` (default 1), as ``track.local_defects``.
-    speeds_kmh : sequence of float
-        One run per speed, km/h (one speed: a single-run data set).
+    speeds_kmh : sequence of float or str
+        One run per item (one item: a single-run data set): a constant speed, km/h, or a run at
+        varying speed, ``ramp:30-60``, ``braking:60-30``, ``wander:60``
+        (:mod:`monorail_exu.diagnosis.synth_speed`: the record spans the profile, the data set
+        carries the per-sample ``speed_kmh`` column).
     out : path, optional
         Data-set folder to write (through a staging folder: complete or not at all).
         A non-empty folder is refused unless ``force``. None: write nothing.
@@ -312,14 +316,13 @@ def synthesize(effect: str, parameters: dict | None = None, speeds_kmh=(40, 50, 
     p = get_effect(effect).with_defaults(parameters)
 
     # -- run settings -------------------------------------------------------------
-    speeds = [_setting("speeds", v) for v in (list(speeds_kmh) if speeds_kmh is not None else [])]
-    if not speeds:
+    plans = [parse_run(v) for v in (list(speeds_kmh) if speeds_kmh is not None else [])]
+    if not plans:
         raise CaseError("--speeds: at least one speed is required, e.g. 40,50,60")
-    for v in speeds:
-        if v <= 0:
-            raise CaseError(f"--speeds: {v:g} km/h is not > 0")
-        if speeds.count(v) > 1:
-            raise CaseError(f"--speeds: {v:g} km/h is given twice (one run per speed)")
+    for plan in plans:
+        if plans.count(plan) > 1:
+            raise CaseError(f"--speeds: {plan.label} is given twice (one run per speed)")
+    speeds = [plan.speeds_kmh[0] for plan in plans if not plan.varying]
     duration_s = _setting("duration_s", duration_s)
     if duration_s < 10.0:
         raise CaseError(f"--duration-s: {duration_s:g} s is too short (at least 10 s per run)")
@@ -343,9 +346,10 @@ def synthesize(effect: str, parameters: dict | None = None, speeds_kmh=(40, 50, 
     names_out = _select_channels(channels, [n for n in _ALL_CHANNELS if n.rsplit("_", 1)[0] in base.vehicle.sensors])
     densities = _noise_densities(noise_density, names_out)
     lo, hi = base.vehicle.speed_range_kmh
-    for v in speeds:
-        if not lo <= v <= hi:
-            raise CaseError(f"--speeds: {v:g} km/h is outside the vehicle's range {lo:g}-{hi:g} km/h")
+    for plan in plans:
+        low, high = speed_extremes_kmh(plan)
+        if not (lo <= low and high <= hi):
+            raise CaseError(f"--speeds: {plan.label} is outside the vehicle's range {lo:g}-{hi:g} km/h")
     if effect == "parameter_mismatch":
         raw, _ = vehicle_data(base.model.vehicle, base.folder, "base case")
         mismatch.check_vehicle_key(p["parameter"], raw)
@@ -368,7 +372,9 @@ def synthesize(effect: str, parameters: dict | None = None, speeds_kmh=(40, 50, 
     track["seed"] = track_seed
     track["scale"] = float(track.get("scale", 1.0)) * track_scale
     run = data.setdefault("run", {})
-    run.update({"speeds_kmh": speeds, "duration_s": duration_s, "sample_rate_hz": sample_rate_hz})
+    run.pop("speed_profile", None)
+    run.update({"speeds_kmh": speeds or [plans[0].speeds_kmh[0]], "duration_s": duration_s,
+                "sample_rate_hz": sample_rate_hz})
     solver = data.setdefault("solver", {})
     solver["step_s"] = min(float(solver.get("step_s", 0.002)), 1.0 / sample_rate_hz)
     data["output"] = {"plots": False, "forces": False}
@@ -393,15 +399,14 @@ def synthesize(effect: str, parameters: dict | None = None, speeds_kmh=(40, 50, 
         changes = mismatch.changes(case, p["parameter"], p["factor"])
     elif effect == "local_defect":
         x0 = base.track.start_position_m
-        spans = [(v, x0 + v / 3.6 * base.run.run_in_s, x0 + v / 3.6 * (base.run.run_in_s + duration_s))
-                 for v in speeds]
-        inside = [v for v, a, b in spans if a <= p["position_m"] <= b]
+        spans = [(plan, *recorded_stretch_m(plan, x0, base.run.run_in_s, duration_s, seed)) for plan in plans]
+        inside = [plan for plan, a, b in spans if a <= p["position_m"] <= b]
         if not inside:
-            ranges = ", ".join(f"{v:g} km/h: {a:.1f}-{b:.1f} m" for v, a, b in spans)
+            ranges = ", ".join(f"{plan.label}: {a:.1f}-{b:.1f} m" for plan, a, b in spans)
             raise CaseError(f"--effect local_defect: --position-m {p['position_m']:g} m is outside the recorded "
                             f"track of every run ({ranges})")
         changes = local_defect.changes(case, p["position_m"], p["depth_mm"], p["length_m"])
-        details = {"runs_with_defect": [f"run_{v:g}kmh.csv" for v in inside]}
+        details = {"runs_with_defect": [plan.file_name for plan in inside]}
     else:
         changes = {}
     if worn_mm > 0:
@@ -419,29 +424,38 @@ def synthesize(effect: str, parameters: dict | None = None, speeds_kmh=(40, 50, 
     responses = []
     runs_truth = []
     per_run = case.run.run_in_s + duration_s + TAIL_S
-    bar = progress_bar(len(speeds) * per_run, "synth", progress)
+    bar = progress_bar(len(plans) * per_run, "synth", progress)
     try:
-        for k, v in enumerate(speeds):
-            bar.set_postfix_str(f"{v:g} km/h")
+        for k, plan in enumerate(plans):
+            bar.set_postfix_str(plan.label)
             def advance(t, done=k * per_run):
                 bar.update(max(0, round(done + t) - bar.n))
 
-            r = simulate_run(case, v, progress=advance).response
+            profile = plan.profile(duration_s, seed)
+            if profile is None:
+                r = simulate_run(case, plan.speeds_kmh[0], progress=advance).response
+            else:
+                at_profile = case.with_overrides({"run.speeds_kmh": None, "run.speed_profile": profile})
+                r = simulate_run(at_profile, None, progress=advance).response
+                r.name = plan.file_name
             n = len(r.time)
             chans = {}
             for name in names_out:
                 x = np.asarray(r.channels[name], dtype=float)
                 sigma = math.sqrt(densities[name] * sample_rate_hz / 2.0)
                 if sigma > 0:
-                    noise_rng = _rng(seed, _STREAM_NOISE, int(round(v * 1000)), _ALL_CHANNELS.index(name))
+                    noise_rng = _rng(seed, _STREAM_NOISE, *plan.noise_key[:1], _ALL_CHANNELS.index(name),
+                                     *plan.noise_key[1:])
                     x = x + sigma * noise_rng.standard_normal(n)
                 chans[name] = x
             responses.append(Response(r.time, chans, r.speed_kmh, source="simulation", name=r.name,
                                       metadata=dict(r.metadata)))
-            runs_truth.append({"file": r.name, "speed_kmh": float(v),
+            runs_truth.append({"file": r.name, "speed_kmh": float(r.speed_kmh),
                                "start_position_m": float(r.metadata["start_position_m"]),
                                "rolling_circumference_m": dict(zip(driving, r.metadata["rolling_circumferences_m"]))})
-            log.info("synth: %g km/h simulated, %d channels, %d samples", v, len(chans), n)
+            if profile is not None:
+                runs_truth[-1].update({"speed": plan.kind, "speed_profile": profile})
+            log.info("synth: %s simulated, %d channels, %d samples", plan.label, len(chans), n)
     finally:
         bar.close()
 
