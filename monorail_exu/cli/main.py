@@ -73,7 +73,9 @@ def cmd_run(args) -> int:
         m = result.metrics["runs"][r.name]
         w = m["channels"].get("carbody_front_z", {}).get("sperling")
         lift = f", tyre lift-off {max(r.liftoff_s.values()):.2f} s" if r.liftoff_s else ""
-        print(f"{r.response.speed_kmh:g} km/h: real-time factor {r.real_time_factor:.1f}, "
+        speed = (f"speed profile {m['speed_min_kmh']:g}-{m['speed_max_kmh']:g} km/h (mean {r.response.speed_kmh:.4g})"
+                 if m.get("speed_profile") else f"{r.response.speed_kmh:g} km/h")
+        print(f"{speed}: real-time factor {r.real_time_factor:.1f}, "
               f"rolling circumference {r.rolling_circumference_m:.4f} m"
               + (f", Sperling vertical (front) {w:.2f}" if w is not None else "") + lift)
     print(f"results written to {result.out}")

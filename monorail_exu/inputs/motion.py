@@ -111,12 +111,6 @@ class Motion:
             return self.constant_speed * t
         return float(np.interp(t, self.time, self.distance))
 
-    def mean_speed(self, t_start: float, duration: float) -> float:
-        """Mean speed over [t_start, t_start + duration], m/s (distance over time)."""
-        if self.constant_speed is not None:
-            return self.constant_speed
-        return (self.distance_at(t_start + duration) - self.distance_at(t_start)) / duration
-
     def table(self) -> np.ndarray:
         """Columns speed (m/s), distance (m) and acceleration (m/s^2) on the grid, shape (n_t, 3)."""
         return np.column_stack([self.speed, self.distance, self.acceleration])

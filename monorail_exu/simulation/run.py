@@ -194,11 +194,11 @@ def simulate_run(case: Case, speed_kmh: float | None, progress=None) -> RunResul
 
 
 def _varying_speed_record(motion, run, metadata: dict) -> tuple[float, dict]:
-    """Mean speed over the record (km/h) and the metadata of a run at varying speed: ``speed_kmh``,
-    the speed at each output sample (km/h), and ``speed_profile`` True."""
+    """Mean speed over the record's samples (km/h) and the metadata of a run at varying speed:
+    ``speed_kmh``, the speed at each output sample (km/h), and ``speed_profile`` True."""
     t_out = run.run_in_s + np.arange(int(round(run.duration_s * run.sample_rate_hz))) / run.sample_rate_hz
-    mean = motion.mean_speed(run.run_in_s, run.duration_s) * 3.6
-    return mean, {**metadata, "speed_profile": True, "speed_kmh": np.interp(t_out, motion.time, motion.speed) * 3.6}
+    speed = np.interp(t_out, motion.time, motion.speed) * 3.6
+    return float(np.mean(speed)), {**metadata, "speed_profile": True, "speed_kmh": speed}
 
 
 def _add_frame_acceleration(response: Response, motion, t_start: float) -> None:
@@ -274,6 +274,11 @@ def case_metrics(case: Case, runs: list[RunResult]) -> dict:
     the running-safety indicators of :attr:`RunResult.safety` plus ``sperling_line_share``
     per car-body vertical channel
     (:func:`monorail_exu.simulation.metrics.line_share_by_channel`).
+
+    A run of ``run.speed_profile`` (``run_profile.csv``): ``speed_kmh`` is the record's mean
+    speed, ``speed_min_kmh`` / ``speed_max_kmh`` its extremes and ``speed_profile`` true; the
+    comfort metrics cover the whole record as recorded, and the out-of-round line quantities
+    are taken at the mean speed (a line that sweeps with the speed is smeared over its band).
     """
     out = {"case": case.name, "runs": {}}
     for r in runs:

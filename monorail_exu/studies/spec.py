@@ -163,6 +163,8 @@ def load_study(path: str | Path) -> Study:
 
     changes_ok, one_ok, grid_ok = good("changes"), good("one_at_a_time"), good("grid")
 
+    if base.run.varying_speed:
+        raise CaseError(f"{src}: base: the case has run.speed_profile; a study runs constant speeds")
     speeds = [float(s) for s in (spec.speeds_kmh or base.run.speeds_kmh)]
     raw = base.to_dict()
     raw.setdefault("name", base.name)

@@ -95,6 +95,8 @@ class Study:
         parameters = [plain(dict(p)) for p in parameters] if parameters is not None else [{} for _ in cases]
         if len(labels) != len(cases) or len(parameters) != len(cases):
             raise CaseError(f"study {name}: labels and parameters must have one entry per case")
+        if any(case.run.varying_speed for case in cases):
+            raise CaseError(f"study {name}: a case has run.speed_profile; a study runs constant speeds")
         speeds = [float(s) for s in (speeds_kmh if speeds_kmh is not None else cases[0].run.speeds_kmh)]
         checked = []
         for label, case in zip(labels, cases):

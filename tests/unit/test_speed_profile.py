@@ -31,7 +31,7 @@ def test_profile_motion_is_uniform_acceleration_after_the_run_in():
     assert np.allclose(m.acceleration[(t >= 2) & (t < 12 - 1e-9)], a)
     assert np.all(m.acceleration[(t < 2) | (t >= 12)] == 0)
     assert m.reference_speed == pytest.approx(v0)
-    assert m.mean_speed(2.0, 10.0) == pytest.approx(45 / 3.6, rel=1e-9)
+    assert m.distance_at(12.0) - m.distance_at(2.0) == pytest.approx(45 / 3.6 * 10, rel=1e-9)
 
 
 def test_profile_key_sets_the_record_length():
