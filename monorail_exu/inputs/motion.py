@@ -96,14 +96,18 @@ class Motion:
 
     @property
     def reference_speed(self) -> float:
-        """The speed of the constant linearization, m/s: the constant speed, or the profile's lowest.
+        """The speed of the tyres' constant linearization, m/s: the constant speed, or the profile's highest.
 
-        The tyre element's implicit damping matrix holds the slip damping C / v at this speed;
-        the explicit per-step remainder carries C / v(t) - C / v_ref, which at the lowest speed
-        is never an added damping (an explicitly integrated damping can go unstable), only a
-        part of the implicit one taken back.
+        The tyre element's implicit matrices hold the slip damping C / v and the slip lag's decay
+        v / sigma at this speed; the explicit per-step remainder carries the difference to v(t).
+        At the highest speed the remainder's lag term (v_ref - v(t)) / sigma only takes back part
+        of the implicit decay, and its damping C / v(t) - C / v_ref >= 0 stays far inside the
+        explicit limit (h c / m about 0.7 on the spin coordinates at 20 km/h, 2 ms). At the lowest
+        speed the explicit lag decay diverged within the first second of 80 <-> 20 km/h profiles
+        with relaxation lengths of 0.05 and 0.25 m; without relaxation both choices agree with a
+        4x smaller step to within 1 %.
         """
-        return self.constant_speed if self.constant_speed is not None else float(np.min(self.knots[:, 1]))
+        return self.constant_speed if self.constant_speed is not None else float(np.max(self.knots[:, 1]))
 
     def distance_at(self, t: float) -> float:
         """Distance travelled at time t, s (m); v t for a constant speed."""

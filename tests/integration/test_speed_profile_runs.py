@@ -111,12 +111,19 @@ def test_a_constant_profile_is_the_constant_speed_run():
         assert np.max(np.abs(varying.forces[name] - reference.forces[name])) <= 1e-9 * 4e4
 
 
-@pytest.mark.parametrize("profile", [[[0, 30], [10, 60]], [[0, 60], [10, 30]]], ids=["ramp", "braking"])
-def test_speed_profiles_converge_with_the_step(profile):
-    """A ramp 30 -> 60 km/h and a braking run 60 -> 30 km/h on a rough beam: the car-body and bogie
-    accelerations at 2 ms within 1 % of their rms of a run at 0.5 ms."""
-    runs = [simulate_run(profile_case(profile, run_in=2.0, step=h, track={"seed": 5}), None).response
-            for h in (0.002, 0.0005)]
+RELAXATION = {f"{k}_tyre.relaxation_length": 0.25 for k in ("driving", "guide", "stabilizing")}
+
+
+@pytest.mark.parametrize("profile, overrides", [([[0, 30], [10, 60]], {}), ([[0, 60], [10, 30]], {}),
+                                                ([[0, 60], [10, 30]], RELAXATION)],
+                         ids=["ramp", "braking", "braking-with-slip-lag"])
+def test_speed_profiles_converge_with_the_step(profile, overrides):
+    """A ramp 30 -> 60 km/h and a braking run 60 -> 30 km/h on a rough beam (also with the tyres'
+    slip lag, whose explicit remainder (v_ref - v(t)) / sigma is the one a wrong reference speed
+    makes unstable): the car-body and bogie accelerations at 2 ms within 1 % of their rms of a run
+    at 0.5 ms."""
+    runs = [simulate_run(profile_case(profile, run_in=2.0, step=h, track={"seed": 5}, overrides=overrides),
+                         None).response for h in (0.002, 0.0005)]
     for name in ("carbody_front_z", "carbody_rear_z", "carbody_front_x", "bogie_front_z", "bogie_rear_y"):
         fine = runs[1].channels[name]
         err = np.sqrt(np.mean((runs[0].channels[name] - fine) ** 2)) / np.sqrt(np.mean(fine ** 2))

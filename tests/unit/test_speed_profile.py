@@ -30,7 +30,7 @@ def test_profile_motion_is_uniform_acceleration_after_the_run_in():
     np.testing.assert_allclose(m.speed, v0 + a * tau, rtol=0, atol=1e-12)
     assert np.allclose(m.acceleration[(t >= 2) & (t < 12 - 1e-9)], a)
     assert np.all(m.acceleration[(t < 2) | (t >= 12)] == 0)
-    assert m.reference_speed == pytest.approx(v0)
+    assert m.reference_speed == pytest.approx(2 * v0)   # the highest
     assert m.distance_at(12.0) - m.distance_at(2.0) == pytest.approx(45 / 3.6 * 10, rel=1e-9)
 
 
