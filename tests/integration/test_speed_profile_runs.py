@@ -23,8 +23,13 @@ def planar_quasi_static(vehicle, a):
 
     Loads: the frame's inertial load -m a at each CoG, the traction M a / 8 at each driving tyre's
     contact (z = 0). Springs: air springs (shear and vertical) and traction links at their heights
-    between car body and bogie, the driving tyres' vertical stiffness to the ground. Returns the
-    displacements (car-body x the reference) and the load change of each axle, N.
+    between car body and bogie, the driving tyres' vertical stiffness to the ground. The air springs
+    carry the car body's weight W at their height, h_c - h_a below the car body's CoG and h_a - h_b
+    above the bogies': a pitch theta moves that vertical load sideways by theta times the height,
+    a moment W h theta (the geometric stiffness -W (h_c - h_a) on the car body's pitch, -W / 2
+    (h_a - h_b) on each bogie's; without it the load moved between a bogie's axles is 2.5 % low).
+    The tyres' forces act at their contact points. Returns the displacements (car-body x the
+    reference) and the load change of each axle, N.
     """
     L = vehicle.bogie.spacing
     xb = [L / 2, -L / 2]
@@ -54,6 +59,10 @@ def planar_quasi_static(vehicle, a):
         spring(2 * dt.vertical_stiffness, None, b, x, 0.0, "z")
         F[:] += 2 * vehicle.total_mass * a / 8 * row(b, x, 0.0, "x")
     F[:] -= vehicle.car_body.mass * a * row(0, 0.0, vehicle.car_body.cog_height, "x")
+    weight = vehicle.car_body.mass * vehicle.gravity
+    K[2, 2] -= weight * (vehicle.car_body.cog_height - a_s.height)
+    for b in (1, 2):
+        K[3 * b + 2, 3 * b + 2] -= weight / 2 * (a_s.height - vehicle.bogie.cog_height)
     u = np.zeros(9)
     u[1:] = np.linalg.solve(K[1:, 1:], F[1:])
     return u, np.array([-2 * dt.vertical_stiffness * (row(b, x, 0.0, "z") @ u) for b, x in axles])
@@ -62,7 +71,8 @@ def planar_quasi_static(vehicle, a):
 @pytest.mark.parametrize("profile", [[[0, 30], [14, 70]], [[0, 70], [14, 30]]], ids=["accelerating", "braking"])
 def test_steady_acceleration_is_carried_by_the_driving_tyres(profile):
     """8 s into a uniform acceleration (+-0.79 m/s^2): sum f_x = M a (1 %), car-body pitch and the
-    load moved between the axles of a bogie and between the bogies as the planar statics (5 %)."""
+    load moved between the axles of a bogie and between the bogies as the planar statics (1 %;
+    measured at most 0.04 %, 0.07 % and 0.05 % off)."""
     import exudyn as exu
 
     case = profile_case(profile, track={"scale": 0.0})
@@ -81,7 +91,7 @@ def test_steady_acceleration_is_carried_by_the_driving_tyres(profile):
     assert f_x.sum() == pytest.approx(case.vehicle.total_mass * a, rel=0.01)
     u, axle = planar_quasi_static(load_vehicle(), a)
     pitch = model.mbs.GetNodeOutput(model.body_nodes["carbody"], exu.OutputVariableType.Coordinates)[4]
-    assert pitch == pytest.approx(u[2], rel=0.05)
+    assert pitch == pytest.approx(u[2], rel=0.01)
     static = np.array([t.preload for t in tyres.tyres])
     d = tyres.driving
     order = [tyres.names.index(f"driving_{b}_{k}_{s}") for b in ("front", "rear") for k in (1, 2)
@@ -91,8 +101,8 @@ def test_steady_acceleration_is_carried_by_the_driving_tyres(profile):
     within = [(change[1] - change[0]) / 2, (change[3] - change[2]) / 2]
     between = (change[2:].sum() - change[:2].sum()) / 2
     for got, want in zip(within, [(axle[1] - axle[0]) / 2, (axle[3] - axle[2]) / 2]):
-        assert got == pytest.approx(want, rel=0.05)
-    assert between == pytest.approx((axle[2:].sum() - axle[:2].sum()) / 2, rel=0.05)
+        assert got == pytest.approx(want, rel=0.01)
+    assert between == pytest.approx((axle[2:].sum() - axle[:2].sum()) / 2, rel=0.01)
 
 
 def test_a_constant_profile_is_the_constant_speed_run():
