@@ -377,23 +377,26 @@ def _add_frame_acceleration_loads(mbs, bodies) -> list:
 
 
 def _frame_acceleration_setter(model: Model):
-    """The per-step update of the frame loads: -a(t) along x at the grid time of t (None: constant speed).
+    """The per-step update of the frame loads: -a(t) along x, a at the grid time of t (None: constant speed).
 
-    The acceleration of a speed profile is constant on each of its segments, so the loads
-    are set only when it changes.
+    The acceleration of a speed profile is constant between its points, so the loads are set
+    only when t leaves the grid interval of the current value (one comparison a step).
     """
     if model.motion is None or not model.frame_loads:
         return None
-    acceleration, step, last = model.motion.acceleration, model.step, len(model.motion.acceleration) - 1
+    time, acceleration = model.motion.time, model.motion.acceleration
+    changes = np.concatenate([[-np.inf], time[np.flatnonzero(np.diff(acceleration)) + 1] - 0.5 * model.step, [np.inf]])
     set_load = model.mbs.SetLoadParameter
     loads = model.frame_loads
-    current = [0.0]
+    interval = [0.0, -1.0]   # [from, to) of the value set; empty: nothing set yet
 
     def set_frame_acceleration(t):
-        a = float(acceleration[min(max(int(round(t / step)), 0), last)])
-        if a != current[0]:
-            current[0] = a
-            for load in loads:
-                set_load(load, "loadVector", [-a, 0.0, 0.0])
+        if interval[0] <= t < interval[1]:
+            return
+        k = int(np.searchsorted(changes, t, side="right")) - 1
+        interval[0], interval[1] = changes[k], changes[k + 1]
+        a = float(acceleration[min(max(int(round(t / model.step)), 0), len(time) - 1)])
+        for load in loads:
+            set_load(load, "loadVector", [-a, 0.0, 0.0])
 
     return set_frame_acceleration
