@@ -21,7 +21,7 @@ def is_channel_name(name: str) -> bool:
 
 @dataclass
 class Response:
-    """Acceleration time histories of one run at one constant speed.
+    """Acceleration time histories of one run (at one constant speed unless ``metadata`` says otherwise).
 
     Parameters
     ----------
@@ -36,7 +36,9 @@ class Response:
     name : str
         Run name, e.g. the CSV file name ``run_60kmh.csv``.
     metadata : dict
-        Free-form extras (rolling circumference, start position, ...).
+        Free-form extras (rolling circumference, start position, ...); a run at varying
+        speed has ``speed_kmh``, the speed at each sample (km/h), and ``speed_kmh`` above is
+        then its mean.
     """
 
     time: np.ndarray

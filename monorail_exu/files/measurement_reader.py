@@ -320,7 +320,7 @@ def _read_run_file(path: Path, label: str) -> tuple[np.ndarray, dict[str, np.nda
         bad = np.flatnonzero(speed <= 0)
         if bad.size:
             raise MeasurementError(f"{label}: column {SPEED_COLUMN!r}, line {int(bad[0]) + 2}: "
-                                   f"speed {format_value(speed[bad[0]])} km/h is not > 0")
+                                   f"speed {float(speed[bad[0]]):g} km/h is not > 0")
         channels[SPEED_COLUMN] = speed
     return t, channels
 

@@ -18,6 +18,12 @@ With a relaxation length the slip lag states are further (massless) coordinates 
 that element, integrated implicitly with it.
 In the linear regime the scheme is exact; beyond it the remainder lags by one step.
 This keeps Python to one compiled kernel call per step.
+
+A run at varying speed (:mod:`monorail_exu.inputs.motion`) keeps the same matrices, taken
+at the profile's highest speed; the kernel evaluates the law at v(t) and the remainder
+carries the difference. The drive torque of the profile's acceleration acts on the driving
+tyres' spin coordinates (:mod:`monorail_exu.model.traction`), and the bodies carry the
+moving frame's inertial load -m a(t) (:func:`_add_frame_acceleration_loads`).
 """
 from __future__ import annotations
 

@@ -99,6 +99,11 @@ def where_in_run(t: float, record_start_s: float | None, record_s: float | None)
     return f", {into:.3f} s into the record (after run.run_in_s = {record_start_s:g} s)"
 
 
+def _speed_at(model: Model, t: float) -> float:
+    """The running speed at time t, m/s (a speed profile's at t)."""
+    return model.speed if model.motion is None else float(np.interp(t, model.motion.time, model.motion.speed))
+
+
 def solve(model: Model, settings: SolverSettings, end_time: float, record_start_s: float | None = None,
           record_s: float | None = None) -> Solution:
     """Integrate ``model`` from t = 0 to ``end_time``.
@@ -137,7 +142,7 @@ def solve(model: Model, settings: SolverSettings, end_time: float, record_start_
     if not ok or reached < ss.timeIntegration.endTime - 1.5 * settings.step_s:
         raise SolverError(
             f"time integration did not converge at t = {reached:.3f} s of {end_time:.3f} s "
-            f"(speed {model.speed * 3.6:g} km/h){where_in_run(reached, record_start_s, record_s)}; "
+            f"(speed {_speed_at(model, reached) * 3.6:g} km/h){where_in_run(reached, record_start_s, record_s)}; "
             f"try a smaller solver.step_s, newton: full, "
             f"or a smaller excitation (a tyre may be bouncing off the beam)")
     acc = {}

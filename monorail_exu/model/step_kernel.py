@@ -8,7 +8,11 @@ deviation on the spin angle, the whole contact law of
 saturation, effective radius gain, the lagged slips and the lag states' rows), the map
 to the element's force vector and the recording of normal force and deflection. The
 numpy law in :mod:`monorail_exu.model.tyres` is the reference implementation; the
-kernel follows it operation by operation.
+kernel follows it operation by operation. In a run at varying speed the kernel reads the
+speed v(t), the distance s(t) and the acceleration a(t) from the table (like the surface
+inputs) and evaluates every speed-dependent term at v(t) (the slips' reference speed, the
+nominal spin v / R, the lag rows' v / sigma, the spin angle at s(t) / R), and adds the drive
+torque's part on the spin coordinates (:mod:`monorail_exu.model.traction`).
 
 The constants travel as two packed arrays (floats and integers, :func:`pack_step_constants`):
 unboxing an argument is most of a small kernel's call cost. Sections of the packed
