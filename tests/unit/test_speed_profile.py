@@ -57,3 +57,36 @@ def test_profile_refusals(run, message):
         case(run)
     text = str(err.value)
     assert text.startswith("c.yaml: ") and message in text and "\n" not in text, text
+
+
+def test_inputs_are_read_at_the_travelled_distance():
+    """A ramp: tyre i passes a local dip when x_start + s(t) + a_i is its centre (s in closed form),
+    the rate is v(t) times the slope (against a central difference), and method 1's out-of-round
+    is e cos(n s(t) / R + phi)."""
+    from monorail_exu.config.vehicle import load_vehicle
+    from monorail_exu.inputs.beam import local_dip
+    from monorail_exu.inputs.excitation import tabulate_inputs
+    from monorail_exu.inputs.wheels import Harmonic
+    from monorail_exu.model.layout import tyre_layout
+
+    tyres = tyre_layout(load_vehicle())
+    step = 0.001
+    t = np.arange(0, 12.0 + step / 2, step)
+    motion = Motion.from_profile([[0, 30], [10, 60]], t, start_s=1.0)
+    x0, centre = 5.0, 60.0
+    beam = lambda x: local_dip(x, centre, 0.004, 1.0)   # noqa: E731
+    harmonic = Harmonic(0, 2, 0.003, 0.4)
+    inputs = tabulate_inputs(tyres, 99.0, t, step, x_start=x0, beam=beam, harmonics=[harmonic], motion=motion)
+    v0, acc = 30 / 3.6, 30 / 3.6 / 10
+    driving = [i for i, s in enumerate(tyres) if s.spin_index >= 0]
+    r0 = tyres[driving[0]].rolling_radius
+    oor = 0.003 * np.cos(2 * motion.distance / r0 + 0.4)
+    for i in driving:
+        d = centre - x0 - tyres[i].contact[0] - v0 * 1.0         # distance left after the run-in
+        t_pass = 1.0 + (-v0 + np.sqrt(v0 * v0 + 2 * acc * d)) / acc
+        u = inputs.u[:, i] - (oor if i == driving[0] else 0.0)
+        assert abs(t[np.argmin(u)] - t_pass) <= step
+    fd = np.gradient(inputs.u[:, 1], step)     # tyre 1: the dip only (its out-of-round is zero)
+    inside = np.abs(inputs.ud[:, 1]) > 0.05 * np.max(np.abs(inputs.ud[:, 1]))   # away from the dip's ends
+    assert inside.sum() > 50
+    np.testing.assert_allclose(inputs.ud[inside, 1], fd[inside], rtol=5e-3)   # the difference is O((omega h)^2)
