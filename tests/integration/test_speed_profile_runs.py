@@ -138,3 +138,31 @@ def test_speed_profiles_converge_with_the_step(profile, overrides):
         fine = runs[1].channels[name]
         err = np.sqrt(np.mean((runs[0].channels[name] - fine) ** 2)) / np.sqrt(np.mean(fine ** 2))
         assert err < 0.01, (name, err)
+
+
+def test_the_run_command_with_a_speed_profile(tmp_path, capsys):
+    """A bad profile: one line naming the file and the key, exit 2, nothing written; a good one: its run
+    ``run_profile.csv`` with the speed column, the metrics' mean and extreme speeds."""
+    import json
+
+    from monorail_exu.cli.main import main
+    from monorail_exu.files.measurement import read_measurement
+
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("format: monorail-case/1\nrun:\n  speeds_kmh: [60]\n  speed_profile: [[0, 30], [12, 50]]\n")
+    assert main(["run", str(bad), "--out", str(tmp_path / "x")]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert err == [f"error: {bad}: run: give exactly one of speeds_kmh (constant speeds) and speed_profile "
+                   "(one run at varying speed), not both"]
+    assert not (tmp_path / "x").exists()
+    good = tmp_path / "good.yaml"
+    good.write_text("format: monorail-case/1\ntrack: {scale: 0.5}\noutput: {plots: false}\n"
+                    "run:\n  run_in_s: 1.0\n  speed_profile: [[0, 30], [6, 50], [10, 50]]\n")
+    assert main(["run", str(good), "--out", str(tmp_path / "out"), "--quiet"]) == 0
+    assert capsys.readouterr().out.startswith("speed profile 30-50 km/h (mean 43.")
+    run = read_measurement(tmp_path / "out").runs[0]
+    assert run.name == "run_profile.csv" and len(run.metadata["speed_kmh"]) == len(run.time) == 2000
+    metrics = json.loads((tmp_path / "out" / "metrics.json").read_text())["runs"]["run_profile.csv"]
+    assert metrics["speed_profile"] and metrics["speed_min_kmh"] == 30 and metrics["speed_max_kmh"] == 50
+    assert metrics["speed_kmh"] == pytest.approx(np.mean(run.metadata["speed_kmh"]), rel=1e-9)
+    assert (tmp_path / "out" / "forces" / "forces_profile.csv").exists()
