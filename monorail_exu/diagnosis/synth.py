@@ -449,7 +449,7 @@ def synthesize(effect: str, parameters: dict | None = None, speeds_kmh=(40, 50, 
                     x = x + sigma * noise_rng.standard_normal(n)
                 chans[name] = x
             metadata = dict(r.metadata)
-            per_sample = metadata.pop("speed_kmh", None) if profile is not None else None
+            per_sample = r.speed_samples_kmh if profile is not None else None
             responses.append(Response(r.time, chans, r.speed_kmh, source="simulation", name=r.name,
                                       metadata=metadata, speed_samples_kmh=per_sample))
             runs_truth.append({"file": r.name, "speed_kmh": float(r.speed_kmh),

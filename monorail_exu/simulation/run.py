@@ -160,8 +160,7 @@ def simulate_run(case: Case, speed_kmh: float | None, progress=None) -> RunResul
     speed_kmh : float or None
         Constant running speed, km/h; None: the case's ``run.speed_profile`` (the run-in at its
         first speed, the record spanning the profile). The response's ``speed_kmh`` is then the
-        record's mean speed (distance over time) and ``metadata["speed_kmh"]`` the speed at each
-        output sample, km/h.
+        record's mean speed and ``speed_samples_kmh`` the speed at each output sample, km/h.
     progress : callable, optional
         Called with the simulated time (s) about once per simulated second.
     """
@@ -179,11 +178,14 @@ def simulate_run(case: Case, speed_kmh: float | None, progress=None) -> RunResul
     name = run_file_name(speed_kmh)
     metadata = {"rolling_circumference_m": circumference,
                 "rolling_circumferences_m": [float(c) for c in model.rolling_circumference]}
+    speed_samples = None
     if speed_kmh is None:
-        speed_kmh, metadata = _varying_speed_record(model.motion, run, metadata)
+        speed_samples = _record_speed_kmh(model.motion, run)
+        speed_kmh, metadata["speed_profile"] = float(np.mean(speed_samples)), True
     metadata["start_position_m"] = case.track.start_position_m + (
         speed_kmh / 3.6 * run.run_in_s if model.motion is None else model.motion.distance_at(run.run_in_s))
     response = to_response(solution, speed_kmh, run.sample_rate_hz, run.run_in_s, run.duration_s, name, metadata)
+    response.speed_samples_kmh = speed_samples
     if model.motion is not None:
         _add_frame_acceleration(response, model.motion, run.run_in_s)
     forces, liftoff = _forces_at_output(model, solution, run.sample_rate_hz, run.run_in_s, run.duration_s)
@@ -193,12 +195,10 @@ def simulate_run(case: Case, speed_kmh: float | None, progress=None) -> RunResul
     return result
 
 
-def _varying_speed_record(motion, run, metadata: dict) -> tuple[float, dict]:
-    """Mean speed over the record's samples (km/h) and the metadata of a run at varying speed:
-    ``speed_kmh``, the speed at each output sample (km/h), and ``speed_profile`` True."""
+def _record_speed_kmh(motion, run) -> np.ndarray:
+    """The speed of a run at varying speed at each output sample of the record, km/h."""
     t_out = run.run_in_s + np.arange(int(round(run.duration_s * run.sample_rate_hz))) / run.sample_rate_hz
-    speed = np.interp(t_out, motion.time, motion.speed) * 3.6
-    return float(np.mean(speed)), {**metadata, "speed_profile": True, "speed_kmh": speed}
+    return np.interp(t_out, motion.time, motion.speed) * 3.6
 
 
 def _add_frame_acceleration(response: Response, motion, t_start: float) -> None:
@@ -290,7 +290,7 @@ def case_metrics(case: Case, runs: list[RunResult]) -> dict:
                  "tyre_liftoff_share": {k: round(v, 4) for k, v in r.liftoff_share.items()},
                  "tyres_off_beam_warning": bool(r.tyres_off_beam)}
         if r.response.metadata.get("speed_profile"):
-            speed = r.response.metadata["speed_kmh"]
+            speed = r.response.speed_samples_kmh
             entry.update({"speed_profile": True, "speed_min_kmh": round(float(np.min(speed)), 4),
                           "speed_max_kmh": round(float(np.max(speed)), 4)})
         entry.update(run_metrics(r.response))

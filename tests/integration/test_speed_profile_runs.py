@@ -161,8 +161,8 @@ def test_the_run_command_with_a_speed_profile(tmp_path, capsys):
     assert main(["run", str(good), "--out", str(tmp_path / "out"), "--quiet"]) == 0
     assert capsys.readouterr().out.startswith("speed profile 30-50 km/h (mean 43.")
     run = read_measurement(tmp_path / "out").runs[0]
-    assert run.name == "run_profile.csv" and len(run.metadata["speed_kmh"]) == len(run.time) == 2000
+    assert run.name == "run_profile.csv" and len(run.speed_samples_kmh) == len(run.time) == 2000
     metrics = json.loads((tmp_path / "out" / "metrics.json").read_text())["runs"]["run_profile.csv"]
     assert metrics["speed_profile"] and metrics["speed_min_kmh"] == 30 and metrics["speed_max_kmh"] == 50
-    assert metrics["speed_kmh"] == pytest.approx(np.mean(run.metadata["speed_kmh"]), rel=1e-9)
+    assert metrics["speed_kmh"] == pytest.approx(np.mean(run.speed_samples_kmh), rel=1e-9)
     assert (tmp_path / "out" / "forces" / "forces_profile.csv").exists()
