@@ -47,6 +47,9 @@ class TrackSection(Strict):
     shaker: ShakerSection | None = Field(None, description="test-rig multi-sine input instead of a track")
     beam_span: BeamSpanSection | None = Field(None, description="periodic sag between piers")
     local_defects: list[LocalDefect] = Field(default_factory=list, description="localised dips")
+    route: list[RouteSegment] = Field(
+        default_factory=list, description="the beam's route in plan and its cant, from route position 0 "
+                                          "(straight before it and beyond its end); empty: a straight beam")
 
     @field_validator("wavelength_band_m")
     @classmethod
@@ -54,6 +57,19 @@ class TrackSection(Strict):
         if v[0] >= v[1]:
             raise ValueError("wavelength_band_m must be [shortest, longest] with shortest < longest")
         return v
+
+
+class RouteSegment(Strict):
+    """One segment of ``track.route`` (see :mod:`monorail_exu.inputs.route`)."""
+
+    type: Literal["straight", "transition", "curve"] = Field(
+        description="straight; curve (constant radius and cant); transition (clothoid: curvature and "
+                    "superelevation change linearly between its neighbours)")
+    length_m: float = Field(description="length along the beam, m (> 0)")
+    radius_m: float | None = Field(None, description="curve radius, m, signed: positive to the left (curves only)")
+    superelevation: float | None = Field(
+        None, description="tangent of the cant angle, banked toward the curve's centre, 0-0.15 "
+                          "(curves only; default 0)")
 
 
 class ShakerSection(Strict):
@@ -219,6 +235,7 @@ class Case:
                 f"{src}: run.duration_s: {self.run.duration_s:g} s after a run-in of {self.run.run_in_s:g} s needs "
                 f"{steps:.3g} solver steps of {self.solver.step_s:g} s per speed, more than the {MAX_SOLVER_STEPS:.3g} "
                 f"that fit the memory budget of {MEMORY_BUDGET_BYTES / 2**30:g} GiB; record several shorter runs")
+        problems += self._route_problems()
         if self.track.profile_csv is not None and not self.profile_path.exists():
             problems.append(f"{src}: track.profile_csv: file '{self.track.profile_csv}' not found")
         tyre_names = {"all", "bogie_front", "bogie_rear", "axle_front_1", "axle_front_2", "axle_rear_1", "axle_rear_2"}
@@ -239,6 +256,33 @@ class Case:
                                     + (f" (did you mean '{hint[0]}'?)" if hint else ""))
         if problems:
             raise CaseError("\n".join(problems))
+
+    # route ------------------------------------------------------------------------------
+    def _route_problems(self) -> list[str]:
+        from monorail_exu.inputs.route import route_problems
+
+        return route_problems([seg.model_dump() for seg in self.track.route], self.vehicle.min_curve_radius_m,
+                              f"{self.source}: track.route")
+
+    @property
+    def route(self):
+        """The track's :class:`~monorail_exu.inputs.route.Route`, or None for a straight beam."""
+        from monorail_exu.inputs.route import Route
+
+        route = Route([seg.model_dump() for seg in self.track.route]) if self.track.route else None
+        return None if route is None or route.is_straight else route
+
+    def refuse_curved_route(self, what: str) -> None:
+        """Refuse a curved route in a straight-beam tool (``what``: the linear path, modes, diagnose).
+
+        Raises
+        ------
+        CaseError
+            One line naming the file and ``track.route``.
+        """
+        if self.route is not None:
+            raise CaseError(f"{self.source}: track.route: {what} works on a straight beam only; this route has "
+                            "curves (run the case in the time domain: monorail-exu run)")
 
     @property
     def profile_path(self) -> Path | None:

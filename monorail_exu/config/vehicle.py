@@ -196,6 +196,9 @@ class Vehicle(Strict):
     description: str = ""
     gravity: Positive
     speed_range_kmh: tuple[Positive, Positive]
+    min_curve_radius_m: Positive = Field(
+        100.0, description="smallest horizontal curve radius the car may run on, m (a data-sheet value; a case's "
+                           "track.route is refused below it)")
     car_body: CarBody
     bogie: Bogie
     sensors: dict[str, Vec3]
