@@ -34,12 +34,16 @@ class TyreInputs:
         s, uniform with step ``step``.
     u, ud : ndarray, shape (n_t, n_tyres)
         Displacement (m) and its rate (m/s).
+    slip : ndarray, shape (n_t, n_tyres), optional
+        Slip input tan(alpha) of each tyre, dimensionless: a curved beam's
+        (:mod:`monorail_exu.inputs.route_inputs`); None on a straight beam.
     """
 
     time: np.ndarray
     step: float
     u: np.ndarray
     ud: np.ndarray
+    slip: np.ndarray | None = None
 
     def at(self, t: float) -> tuple[np.ndarray, np.ndarray]:
         """Inputs at time t (exact on the grid, linear between grid points)."""
@@ -52,6 +56,19 @@ class TyreInputs:
         i0 = min(max(int(np.floor(s)), 0), last - 1)
         w = min(max(s - i0, 0.0), 1.0)
         return (1 - w) * self.u[i0] + w * self.u[i0 + 1], (1 - w) * self.ud[i0] + w * self.ud[i0 + 1]
+
+    def slip_at(self, t: float) -> np.ndarray | None:
+        """Slip input at time t (as :meth:`at`), or None without one."""
+        if self.slip is None:
+            return None
+        s = t / self.step
+        i = int(round(s))
+        last = len(self.time) - 1
+        if abs(s - i) < 1e-6:
+            return self.slip[min(max(i, 0), last)]
+        i0 = min(max(int(np.floor(s)), 0), last - 1)
+        w = min(max(s - i0, 0.0), 1.0)
+        return (1 - w) * self.slip[i0] + w * self.slip[i0 + 1]
 
 
 def tabulate_inputs(tyres, speed: float, time: np.ndarray, step: float, surfaces=None,

@@ -102,6 +102,12 @@ class Model:
     reservoir: dict | None = None  # node, names, branch of the air springs' reservoir branches
     pre_step: object = None        # the pre-step function set on mbs
     force_vector: np.ndarray | None = None  # the tyre element's force vector the pre-step last set
+    # a curved route (model/frame_loads.py): the frame loads' element, its table, the tyre force components
+    frame_object: int | None = None
+    frame_table: np.ndarray | None = None
+    side_force: np.ndarray | None = None          # recorded slip-axis force per grid time and tyre, N
+    longitudinal_force: np.ndarray | None = None  # recorded longitudinal force (driving tyres), N
+    carbody_roll_sensor: int | None = None        # sensor of the car body's node rotation (curved routes)
 
     @property
     def step(self) -> float:
@@ -132,7 +138,7 @@ def _spring(mbs, body0, pos0, body1, pos1, point, stiffness, damping, offset=(0.
 
 def build_model(vehicle: Vehicle, speed_kmh: float, inputs: TyreInputs, harmonics: list[Harmonic] = (),
                 radius_deviation: bool = False, ramp_s: float = 0.0, record_forces: bool = True,
-                tyre_specs=None) -> Model:
+                tyre_specs=None, frame_table: np.ndarray | None = None) -> Model:
     """Build and assemble the vehicle at one speed, in static equilibrium.
 
     Parameters
@@ -150,6 +156,9 @@ def build_model(vehicle: Vehicle, speed_kmh: float, inputs: TyreInputs, harmonic
     tyre_specs : list of TyreSpec, optional
         The tyres (default :func:`~monorail_exu.model.layout.tyre_layout`); pass them to give
         single tyres another radius (a worn tyre).
+    frame_table : ndarray, shape (n_t, 6 (1 + n_bogies)), optional
+        A curved route's loads on the car body and bogie nodes per grid time
+        (:func:`~monorail_exu.model.frame_loads.frame_load_table`); None: a straight beam, no element.
     """
     speed = speed_kmh / 3.6
     SC = exu.SystemContainer()
@@ -170,12 +179,15 @@ def build_model(vehicle: Vehicle, speed_kmh: float, inputs: TyreInputs, harmonic
     reservoir = (add_reservoir_branches(mbs, vehicle, nC, bogie_nodes, bending)
                  if vehicle.air_spring.model == "reservoir" else None)
     sensors = _add_sensors(mbs, vehicle, oC, bogie_bodies)
+    curve = _add_route_loads(mbs, nC, bogie_nodes) if frame_table is not None else (None, None)
 
     mbs.Assemble()
     ltg = np.array(mbs.systemData.GetObjectLTGODE2(oT), dtype=int)
     model = Model(SC, mbs, vehicle, speed, tyres, oT, ltg, K_lin, C_lin, inputs, sensors, spring_sensors,
                   {"carbody": nC, "bogies": bogie_nodes, "spin": nS}, bending, list(harmonics),
                   radius_deviation, ramp_s, reservoir=reservoir)
+    model.frame_object, model.carbody_roll_sensor = curve
+    model.frame_table = frame_table
     model.pre_step = _make_pre_step(model, record_forces)
     mbs.SetPreStepUserFunction(model.pre_step)
     return model
@@ -244,6 +256,17 @@ def _add_tyres(mbs, vehicle: Vehicle, tyres: RollingTyreSet, bogie_nodes):
                                          stiffnessMatrix=K_lin + K_restraint, dampingMatrix=C_lin,
                                          forceVector=list(f0)))
     return oT, nS, K_lin, C_lin
+
+
+def _add_route_loads(mbs, carbody_node, bogie_nodes):
+    """A curved route: the carrier of its frame loads and a sensor of the car body's rotation
+    (its roll relative to the beam). Returns (object, sensor)."""
+    from monorail_exu.model.frame_loads import add_frame_load_element
+
+    obj = add_frame_load_element(mbs, [carbody_node, *bogie_nodes])
+    sensor = mbs.AddSensor(SensorNode(nodeNumber=carbody_node, outputVariableType=exu.OutputVariableType.Rotation,
+                                      storeInternal=True, writeToFile=False))
+    return obj, sensor
 
 
 def _add_sensors(mbs, vehicle: Vehicle, carbody, bogie_bodies) -> dict:
@@ -323,13 +346,17 @@ def _make_pre_step(model: Model, record: bool):
     force_map = np.hstack([tyres.force_matrix, model.K_lin, model.C_lin])
     floats, ints = pack_step_constants(tyres, force_map, model.tyre_coordinates, inputs.step, model.ramp_s,
                                        model.harmonics, model.radius_deviation, n_t, record)
-    table = np.ascontiguousarray(np.hstack([inputs.u, inputs.ud]))
-    recorded = np.zeros((2, n_t, tyres.n)) if record else np.zeros((2, 1, 1))
+    blocks = [inputs.u, inputs.ud] + ([inputs.slip] if inputs.slip is not None else [])
+    table = np.ascontiguousarray(np.hstack(blocks))
+    recorded = np.zeros((4, n_t, tyres.n)) if record else np.zeros((2, 1, 1))
     if record:
         zero = np.zeros(tyres.n_q)
-        f_n0, _, _, delta0 = tyres.contact_forces(zero, zero, *inputs.at(0.0))
-        recorded[0, 0], recorded[1, 0] = f_n0, delta0
+        f_n0, f_s0, f_x0, delta0 = tyres.contact_forces(zero, zero, *inputs.at(0.0),
+                                                        slip_input=inputs.slip_at(0.0))
+        recorded[0, 0], recorded[1, 0], recorded[2, 0] = f_n0, delta0, f_s0
+        recorded[3, 0, tyres.driving] = f_x0
         model.normal_force, model.deflection = recorded[0], recorded[1]
+        model.side_force, model.longitudinal_force = recorded[2], recorded[3]
     force = np.zeros(tyres.n_q)
     model.force_vector = force
     # the state is at the end of the previous call's step, unless that step was
@@ -345,6 +372,24 @@ def _make_pre_step(model: Model, record: bool):
         if t >= next_report[0] and model.progress is not None:
             next_report[0] += 1.0
             model.progress(t)
+        return True
+
+    if model.frame_object is None:
+        return pre_step
+    return _with_route_loads(model, pre_step)
+
+
+def _with_route_loads(model: Model, tyre_pre_step):
+    """The pre-step of a curved route: the tyres' step, then the frame loads of the step's end
+    (:mod:`monorail_exu.model.frame_loads`), one more force vector set."""
+    from monorail_exu.model.frame_loads import table_row
+
+    table, step, obj = model.frame_table, model.inputs.step, model.frame_object
+    set_parameter = model.mbs.SetObjectParameter
+
+    def pre_step(mbs_, t):
+        tyre_pre_step(mbs_, t)
+        set_parameter(obj, "forceVector", table_row(table, t, step))
         return True
 
     return pre_step

@@ -103,6 +103,7 @@ def model_for_case(case: Case, speed_kmh: float, duration_s: float | None = None
     tyres = case_tyres(case)
     speed = speed_kmh / 3.6
     if duration_s is None:
+        case.refuse_curved_route("the linearized model (the linear path, modes and diagnose)")
         time = np.arange(STATIC_STEPS + 1) * step
         inputs = tabulate_inputs(tyres, speed, time, step)
         return build_model(case.vehicle, speed_kmh, inputs, record_forces=False, tyre_specs=tyres)
@@ -117,5 +118,35 @@ def model_for_case(case: Case, speed_kmh: float, duration_s: float | None = None
         equivalent_irregularity=method1,
         shaker=(shaker.frequencies_hz, shaker.amplitude_mm * 1e-3) if shaker else None,
         beam=beam_features(case.track))
+    frame_table = route_parts(case, tyres, speed, inputs, ramp_s)
     return build_model(case.vehicle, speed_kmh, inputs, harmonics=harmonics, radius_deviation=not method1,
-                       ramp_s=ramp_s, tyre_specs=tyres)
+                       ramp_s=ramp_s, tyre_specs=tyres, frame_table=frame_table)
+
+
+def route_positions(case: Case, speed: float, time: np.ndarray) -> np.ndarray:
+    """Route position of the car's centre at each time, m (constant speed from track.start_position_m)."""
+    return case.track.start_position_m + speed * np.asarray(time, dtype=float)
+
+
+def route_parts(case: Case, tyres, speed: float, inputs, ramp_s: float):
+    """A curved route's share of the model: the beam's displacement and slip under every tyre
+    (added to ``inputs``) and the frame loads' table (:mod:`monorail_exu.model.frame_loads`).
+
+    Returns None, and leaves ``inputs`` as it is, for a straight beam. The route's effects are
+    faded in over the inputs' ``ramp_s``, so a run that starts inside a curve takes them up smoothly.
+    """
+    route = case.route
+    if route is None:
+        return None
+    from monorail_exu.inputs.excitation import ramp
+    from monorail_exu.inputs.route_inputs import route_tyre_inputs
+    from monorail_exu.model.frame_loads import frame_load_table
+    from monorail_exu.model.layout import bogie_x
+
+    fade = ramp(inputs.time, ramp_s)
+    s_c = route_positions(case, speed, inputs.time)
+    u, ud, slip = route_tyre_inputs(route, tyres, bogie_x(case.vehicle), s_c, inputs.step, fade)
+    inputs.u = inputs.u + u
+    inputs.ud = inputs.ud + ud
+    inputs.slip = slip
+    return frame_load_table(case.vehicle, route, s_c, speed, 0.0, inputs.step, fade)

@@ -139,12 +139,15 @@ def tyre_step(q_all, qd_all, qdd_all, t, clock, fc, ic, table, force, record):
         smaller step comes with t not beyond the last call's).
     fc, ic : ndarray
         Packed constants (:func:`pack_step_constants`).
-    table : ndarray, shape (n_t, 2 n)
-        Surface displacement (m) and its rate (m/s) along each tyre's normal on the step grid.
+    table : ndarray, shape (n_t, 2 n) or (n_t, 3 n)
+        Surface displacement (m) and its rate (m/s) along each tyre's normal on the step grid,
+        and optionally a slip input tan(alpha) per tyre added to its instantaneous slip
+        (the route's, on a curved beam).
     force : ndarray, shape (n_q,)
         Output: Q(q*, q*', u) + K q* + C q*' (N, N m).
-    record : ndarray, shape (2, n_t, n)
-        Output, if recording: normal force (N) and deflection (m) at each grid time.
+    record : ndarray, shape (2, n_t, n) or (4, n_t, n)
+        Output, if recording: normal force (N) and deflection (m) at each grid time; with four
+        rows also the slip-axis force (N) and the longitudinal force (N, driving tyres; 0 for the others).
     """
     n, nd, nq, n_lag, n_lat = ic[N], ic[ND], ic[NQ], ic[NLAG], ic[NLAT]
     speed, step = fc[SPEED], fc[STEP]
@@ -163,6 +166,9 @@ def tyre_step(q_all, qd_all, qdd_all, t, clock, fc, ic, table, force, record):
     # surface inputs at t: exact on the grid, linear between grid points
     u = np.empty(n)
     ud = np.empty(n)
+    # a third block of n columns: the route's slip input of a curved beam (inputs/route_inputs.py)
+    slip_input = table.shape[1] > 2 * n
+    a_in = np.zeros(n)
     s = t / step
     i = int(np.rint(s))
     last = ic[NT] - 1
@@ -171,12 +177,18 @@ def tyre_step(q_all, qd_all, qdd_all, t, clock, fc, ic, table, force, record):
         for k in range(n):
             u[k] = table[i, k]
             ud[k] = table[i, n + k]
+        if slip_input:
+            for k in range(n):
+                a_in[k] = table[i, 2 * n + k]
     else:
         i0 = min(max(int(math.floor(s)), 0), last - 1)
         w = min(max(s - i0, 0.0), 1.0)
         for k in range(n):
             u[k] = (1 - w) * table[i0, k] + w * table[i0 + 1, k]
             ud[k] = (1 - w) * table[i0, n + k] + w * table[i0 + 1, n + k]
+        if slip_input:
+            for k in range(n):
+                a_in[k] = (1 - w) * table[i0, 2 * n + k] + w * table[i0 + 1, 2 * n + k]
     fd = ic[F_DRIVE]
     drv = ic[I_DRIVING]
     # method 2: the radius deviation at the spin angle, faded in
@@ -225,6 +237,9 @@ def tyre_step(q_all, qd_all, qdd_all, t, clock, fc, ic, table, force, record):
     tan_a0 = np.empty(n)
     for k in range(n):
         tan_a0[k] = rates[n + k] + disp[n + k]
+    if slip_input:
+        for k in range(n):
+            tan_a0[k] += a_in[k]
     kappa0 = np.empty(nd)
     for j in range(nd):
         dj = ic[drv + j]
@@ -273,3 +288,9 @@ def tyre_step(q_all, qd_all, qdd_all, t, clock, fc, ic, table, force, record):
             for k in range(n):
                 record[0, i, k] = f_n[k]
                 record[1, i, k] = delta[k]
+            if record.shape[0] > 2:   # the force components: slip-axis and longitudinal forces
+                for k in range(n):
+                    record[2, i, k] = f_s[k]
+                    record[3, i, k] = 0.0
+                for j in range(nd):
+                    record[3, i, ic[drv + j]] = f_x[j]

@@ -188,10 +188,10 @@ class RollingTyreSet:
         return J_n, J_s, G_s, J_x
 
     # -- the constitutive law --------------------------------------------------------
-    def contact_forces(self, q, qd, u, ud, dR=None, dRd=None):
-        return self.forces_and_slips(q, qd, u, ud, dR, dRd)[:4]
+    def contact_forces(self, q, qd, u, ud, dR=None, dRd=None, slip_input=None):
+        return self.forces_and_slips(q, qd, u, ud, dR, dRd, slip_input)[:4]
 
-    def forces_and_slips(self, q, qd, u, ud, dR=None, dRd=None):
+    def forces_and_slips(self, q, qd, u, ud, dR=None, dRd=None, slip_input=None):
         """Normal, lateral and longitudinal force of every tyre.
 
         Parameters
@@ -202,6 +202,9 @@ class RollingTyreSet:
             Beam surface displacement along each tyre's outward normal, m, and its rate, m/s.
         dR, dRd : ndarray, shape (n,), optional
             Radius deviation of each tyre at its current contact angle, m, and its rate, m/s.
+        slip_input : ndarray, shape (n,), optional
+            Slip input tan(alpha) added to each tyre's instantaneous slip, dimensionless (a curved
+            beam's, :mod:`monorail_exu.inputs.route_inputs`).
 
         Returns
         -------
@@ -228,6 +231,8 @@ class RollingTyreSet:
         f_n += self.c * ddelta
         f_n[(f_n < 0.0) | (delta <= 0.0)] = 0.0
         tan_a = rates[n:2 * n] + disp[n:]
+        if slip_input is not None:
+            tan_a = tan_a + slip_input
         # longitudinal slip; R_e - (R - delta0) = g (d_n - u) + (1 - g) dR
         d = self._d
         radius = d_n[d] - u[d]
@@ -273,9 +278,9 @@ class RollingTyreSet:
         """Generalized forces on q of the given tyre forces (virtual power)."""
         return self.force_matrix @ np.concatenate((f_n, f_s, f_x))
 
-    def forces(self, q, qd, u, ud, dR=None, dRd=None):
+    def forces(self, q, qd, u, ud, dR=None, dRd=None, slip_input=None):
         """Exact generalized tyre forces at (q, qd) and the inputs, shape (n_q,)."""
-        f_n, f_s, f_x, _, tan_a, kappa = self.forces_and_slips(q, qd, u, ud, dR, dRd)
+        f_n, f_s, f_x, _, tan_a, kappa = self.forces_and_slips(q, qd, u, ud, dR, dRd, slip_input)
         out = self.generalized_forces(f_n, f_s, f_x)
         if self.n_lag:
             out[self.lag] += self.lag_forces(q, qd, tan_a, kappa)
