@@ -55,6 +55,9 @@ class Solution:
     deflection: np.ndarray | None
     wall_s: float               # SolveDynamic only, s
     end_time: float
+    side_force: np.ndarray | None = None          # slip-axis force per grid time and tyre, N
+    longitudinal_force: np.ndarray | None = None  # longitudinal force (driving tyres; 0 others), N
+    carbody_rotation: np.ndarray | None = None    # (n, 3) rad, curved routes: the car body's rotation in its frame
 
 
 def simulation_settings(settings: SolverSettings, end_time: float) -> exu.SimulationSettings:
@@ -152,7 +155,10 @@ def solve(model: Model, settings: SolverSettings, end_time: float, record_start_
             acc[name] = acc[name].copy()
             acc[name][:, 2] += phi * eta_dd
     springs = {name: np.asarray(mbs.GetSensorStoredData(s))[:, 1:4] for name, s in model.spring_sensors.items()}
-    return Solution(time, acc, springs, model.normal_force, model.deflection, wall, reached)
+    rotation = (np.asarray(mbs.GetSensorStoredData(model.carbody_roll_sensor))[:, 1:4]
+                if model.carbody_roll_sensor is not None else None)
+    return Solution(time, acc, springs, model.normal_force, model.deflection, wall, reached,
+                    model.side_force, model.longitudinal_force, rotation)
 
 
 def to_response(solution: Solution, speed_kmh: float, sample_rate_hz: float, t_start: float,

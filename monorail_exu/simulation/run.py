@@ -68,6 +68,8 @@ class RunResult:
     solver_wall_s: float
     simulated_s: float
     safety: dict = field(default_factory=dict)
+    force_components: dict = field(default_factory=dict)   # <tyre>_fx/_fy/_fz on the output grid, N
+    curve: dict | None = None   # the steady-curve metrics of a curved route (None: none reached)
 
     @property
     def real_time_factor(self) -> float:
@@ -167,8 +169,45 @@ def simulate_run(case: Case, speed_kmh: float, progress=None) -> RunResult:
     forces, liftoff = _forces_at_output(model, solution, run.sample_rate_hz, run.run_in_s, run.duration_s)
     safety = _running_safety(model, solution, run.run_in_s, run.duration_s)
     result = RunResult(response, forces, liftoff, circumference, solution.wall_s, n_steps * settings.step_s, safety)
+    _add_curve_results(case, model, solution, result)
     _warn_tyres_off_beam(case, result)
     return result
+
+
+def _add_curve_results(case: Case, model, solution, result: RunResult) -> None:
+    """The tyre force components of every run and, on a curved route, its steady-curve metrics
+    (:mod:`monorail_exu.simulation.curve_results`)."""
+    if solution.side_force is None:
+        return
+    from monorail_exu.model.frame_loads import frame_kinematics, point_acceleration
+    from monorail_exu.model.from_case import ramp_duration, route_positions
+    from monorail_exu.simulation.curve_results import curve_metrics, tyre_force_components
+
+    run = case.run
+    t_rel = result.forces["time"]
+    t_out = run.run_in_s + t_rel
+    t_sim = solution.time[: min(len(solution.time), len(solution.normal_force))]
+    n = len(t_sim)
+
+    def on_output(a):
+        return np.column_stack([np.interp(t_out, t_sim, a[:n, i]) for i in range(a.shape[1])])
+
+    route = case.route
+    speed = model.speed
+    s_c = route_positions(case, speed, t_out)
+    result.force_components = tyre_force_components(
+        model, route, s_c, on_output(solution.normal_force), on_output(solution.side_force),
+        on_output(solution.longitudinal_force))
+    if route is None:
+        return
+    roll = np.interp(t_out, solution.time, solution.carbody_rotation[:, 0])
+    kin = frame_kinematics(route, s_c, speed, 0.0, 1.0 / run.sample_rate_hz)
+    floor = np.array([0.0, 0.0, case.vehicle.car_body.floor_height])
+    relative = np.asarray(result.response.channels["carbody_centre_y"]) if "carbody_centre_y" in \
+        result.response.channels else 0.0
+    floor_lateral = point_acceleration(kin, floor)[:, 1] + relative - case.vehicle.gravity * kin["gravity"][:, 1]
+    result.curve = curve_metrics(route, case.vehicle, result.forces, t_out, s_c, speed, roll, floor_lateral,
+                                 ramp_duration(case))
 
 
 def _warn_tyres_off_beam(case: Case, result: RunResult) -> None:
@@ -234,7 +273,9 @@ def case_metrics(case: Case, runs: list[RunResult]) -> dict:
     the beam for more than :data:`LIFTOFF_WARNING_SHARE` of the record, and ``safety``:
     the running-safety indicators of :attr:`RunResult.safety` plus ``sperling_line_share``
     per car-body vertical channel
-    (:func:`monorail_exu.simulation.metrics.line_share_by_channel`).
+    (:func:`monorail_exu.simulation.metrics.line_share_by_channel`); on a curved route also
+    ``curve``: the steady-curve metrics of :func:`monorail_exu.simulation.curve_results.curve_metrics`
+    (null where the record never reaches a steady curve).
     """
     out = {"case": case.name, "runs": {}}
     for r in runs:
@@ -248,6 +289,8 @@ def case_metrics(case: Case, runs: list[RunResult]) -> dict:
         entry.update(run_metrics(r.response))
         entry["safety"] = {**r.safety,
                            "sperling_line_share": line_share_by_channel(r.response, r.rolling_circumference_m)}
+        if case.route is not None:
+            entry["curve"] = r.curve
         out["runs"][r.name] = entry
     return out
 
@@ -263,7 +306,8 @@ def write_case_results(result: CaseResult, folder: Path) -> None:
     if case.output.forces:
         (folder / "forces").mkdir()
         for r in result.runs:
-            write_columns(folder / "forces" / r.name.replace("run_", "forces_"), r.forces, fmt="%.9g")
+            write_columns(folder / "forces" / r.name.replace("run_", "forces_"), {**r.forces, **r.force_components},
+                          fmt="%.9g")
     if case.output.plots:
         from monorail_exu.simulation.run_plots import plot_run_spectra
 
