@@ -256,6 +256,7 @@ def baseline_case(measurement: Measurement, baseline=None) -> Case:
     if tr.profile_csv is not None:
         raise CaseError(f"{case.source}: track.profile_csv: the diagnosis needs a track spectrum, "
                         "not a measured profile")
+    case.refuse_curved_route("diagnose")
     return case
 
 

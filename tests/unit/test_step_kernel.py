@@ -1,6 +1,7 @@
 """The compiled per-step kernel against the numpy contact law (the reference implementation):
-the same force vector and recorded normal force and deflection to 1e-10, on random states
-that include lift-off and slip saturation, with and without relaxation, method 2 and a gain."""
+the same force vector and recorded normal, side and longitudinal force and deflection to 1e-10,
+on random states that include lift-off and slip saturation, with and without relaxation,
+method 2, a gain and a curved beam's slip input."""
 import numpy as np
 import pytest
 
@@ -37,14 +38,15 @@ def random_state(tyres, rng):
     return q, qd, qdd
 
 
-def reference(tyres, K, C, q, qd, u, ud, dR, dRd):
-    law = tyres.forces_and_slips(q, qd, u, ud, dR, dRd)
-    return tyres.forces(q, qd, u, ud, dR, dRd) + K @ q + C @ qd, law[0], law[3]
+def reference(tyres, K, C, q, qd, u, ud, dR, dRd, slip=None):
+    law = tyres.forces_and_slips(q, qd, u, ud, dR, dRd, slip)
+    return tyres.forces(q, qd, u, ud, dR, dRd, slip) + K @ q + C @ qd, law[0], law[3]
 
 
-@pytest.mark.parametrize("sigma, gain, method2", [(0.0, 1.0, False), (0.0, 0.6, True), (0.25, 1.0, False),
-                                                  (0.25, 0.6, True)])
-def test_kernel_equals_numpy_law(sigma, gain, method2):
+@pytest.mark.parametrize("sigma, gain, method2, slip_input", [
+    (0.0, 1.0, False, False), (0.0, 0.6, True, False), (0.25, 1.0, False, False), (0.25, 0.6, True, False),
+    (0.0, 1.0, False, True), (0.25, 0.6, True, True)])
+def test_kernel_equals_numpy_law(sigma, gain, method2, slip_input):
     tyres = tyre_set(sigma, gain)
     rng = np.random.default_rng(7)
     K, C = tyres.linearization()
@@ -53,11 +55,13 @@ def test_kernel_equals_numpy_law(sigma, gain, method2):
     time = np.arange(N_T) * STEP
     u_table = rng.normal(size=(N_T, tyres.n)) * 0.012
     ud_table = rng.normal(size=(N_T, tyres.n)) * 0.3
-    inputs = TyreInputs(time, STEP, u_table, ud_table)
+    # a curved beam's slip input (steer of each tyre), up to a few tenths: into saturation
+    slip_table = rng.normal(size=(N_T, tyres.n)) * 0.2 if slip_input else None
+    inputs = TyreInputs(time, STEP, u_table, ud_table, slip_table)
     ramp_s = 0.03
     floats, ints = pack_step_constants(tyres, force_map, ltg, STEP, ramp_s, HARMONICS, method2, N_T, True)
-    table = np.hstack([u_table, ud_table])
-    record = np.zeros((2, N_T, tyres.n))
+    table = np.hstack([u_table, ud_table] + ([slip_table] if slip_input else []))
+    record = np.zeros((4, N_T, tyres.n))
     force = np.zeros(tyres.n_q)
     lifted = saturated = sliding = 0
     for trial in range(60):
@@ -80,14 +84,19 @@ def test_kernel_equals_numpy_law(sigma, gain, method2):
             dR, dRd = np.zeros(tyres.n), np.zeros(tyres.n)
             dR[tyres.driving] = w[0] * r
             dRd[tyres.driving] = wd[0] * r + w[0] * rt * (V / r_roll + qd_p[spin])
-        expected, f_n, delta = reference(tyres, K, C, q_p, qd_p, u, ud, dR, dRd)
+        slip = inputs.slip_at(t)
+        expected, f_n, delta = reference(tyres, K, C, q_p, qd_p, u, ud, dR, dRd, slip)
         assert np.max(np.abs(force - expected)) <= 1e-10 * np.max(np.abs(expected))
         assert clock[0] == t and clock[1] == t_n
         i = int(round(t / STEP))
         np.testing.assert_allclose(record[0, i], f_n, rtol=1e-10, atol=1e-10 * f_n.max())
         np.testing.assert_allclose(record[1, i], delta, rtol=1e-10, atol=1e-16)
         # what the sample covers: lift-off, lateral and longitudinal saturation
-        _, f_s, f_x, *_ = tyres.forces_and_slips(q_p, qd_p, u, ud, dR, dRd)
+        _, f_s, f_x, *_ = tyres.forces_and_slips(q_p, qd_p, u, ud, dR, dRd, slip)
+        scale = np.abs(f_n).max()
+        np.testing.assert_allclose(record[2, i], f_s, rtol=1e-10, atol=1e-10 * scale)
+        np.testing.assert_allclose(record[3, i, tyres.driving], f_x, rtol=1e-10, atol=1e-10 * scale)
+        assert np.all(record[3, i, ~tyres.has_spin] == 0.0)
         lifted += np.sum(f_n == 0.0)
         on = f_n > 0
         saturated += np.sum(np.abs(f_s[on]) >= 0.999 * f_n[on] * tyres.u_min[on])
