@@ -386,10 +386,13 @@ def _with_route_loads(model: Model, tyre_pre_step):
 
     table, step, obj = model.frame_table, model.inputs.step, model.frame_object
     set_parameter = model.mbs.SetObjectParameter
+    last = len(table) - 1
 
     def pre_step(mbs_, t):
         tyre_pre_step(mbs_, t)
-        set_parameter(obj, "forceVector", table_row(table, t, step))
+        i = int(t / step + 0.5)
+        on_grid = abs(t / step - i) < 1e-6 and i <= last
+        set_parameter(obj, "forceVector", table[i] if on_grid else table_row(table, t, step))
         return True
 
     return pre_step

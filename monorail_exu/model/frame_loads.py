@@ -34,8 +34,8 @@ c per axis) then pulls with k d + c d' more than in the straight model: equal an
 opposite forces at its two points, as generalized forces on both bodies.
 
 All of it is a table on the step grid: one force vector per step over the nodes of the
-car body and the bogies, set by the model's pre-step on one ``ObjectGenericODE2`` (zero
-mass, stiffness and damping matrices). A straight route gets no such element at all.
+car body and the bogies, set by the model's pre-step on one ``ObjectGenericODE2`` without
+mass, stiffness or damping matrices. A straight route gets no such element at all.
 """
 from __future__ import annotations
 
@@ -186,12 +186,10 @@ def frame_load_table(vehicle: Vehicle, route: Route, s_carbody, v, a, step: floa
 
 
 def add_frame_load_element(mbs, nodes: list[int]) -> int:
-    """An ``ObjectGenericODE2`` over the rigid-body nodes with zero matrices: the carrier of the
-    frame loads' force vector (set each step by the pre-step). Returns the object's index."""
-    n = 6 * len(nodes)
-    zero = np.zeros((n, n))
-    return mbs.AddObject(ObjectGenericODE2(nodeNumbers=list(nodes), massMatrix=zero, stiffnessMatrix=zero,
-                                           dampingMatrix=zero, forceVector=[0.0] * n))
+    """An ``ObjectGenericODE2`` over the rigid-body nodes without mass, stiffness or damping matrices
+    (empty: nothing to assemble, measured cheaper than zero matrices): the carrier of the frame loads'
+    force vector, set each step by the pre-step. Returns the object's index."""
+    return mbs.AddObject(ObjectGenericODE2(nodeNumbers=list(nodes), forceVector=[0.0] * (6 * len(nodes))))
 
 
 def table_row(table: np.ndarray, t: float, step: float) -> np.ndarray:
