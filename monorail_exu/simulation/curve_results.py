@@ -104,7 +104,8 @@ def steady_mask(route, vehicle, s_carbody, t, settle_from_s: float) -> tuple[np.
     return best, segment
 
 
-def curve_metrics(route, vehicle, forces: dict, t, s_carbody, speed, roll, floor_lateral, settle_from_s: float):
+def curve_metrics(route, vehicle, forces: dict, t, s_carbody, speed, roll, floor_specific,
+                  settle_from_s: float):
     """The ``curve`` entry of a run's metrics, or None without a steady curve in the record.
 
     Parameters
@@ -119,9 +120,9 @@ def curve_metrics(route, vehicle, forces: dict, t, s_carbody, speed, roll, floor
         m/s.
     roll : ndarray, shape (n,)
         The car body's roll relative to the beam, rad (about +x: left side up).
-    floor_lateral : ndarray, shape (n,)
-        Lateral acceleration at the car-body centre floor in the track frame, m/s^2 (specific force: what
-        an accelerometer there reads, positive to the left).
+    floor_specific : ndarray, shape (n, 2)
+        Lateral and normal specific force at the car-body centre floor in the track frame, m/s^2 (what an
+        accelerometer there reads: acceleration minus gravity; y positive to the left, z up).
     settle_from_s : float
         End of the route's fade-in, s.
 
@@ -141,7 +142,10 @@ def curve_metrics(route, vehicle, forces: dict, t, s_carbody, speed, roll, floor
     out = {"radius_m": float(1.0 / kappa), "superelevation": float(e),
            "unbalanced_lateral_acceleration_m_s2": float(side * (speed ** 2 * kappa * np.cos(phi) - g * np.sin(phi))),
            "carbody_roll_rad": float(side * np.mean(roll[mask])),
-           "floor_lateral_acceleration_m_s2": float(side * np.mean(floor_lateral[mask])),
+           "floor_lateral_acceleration_m_s2": float(side * np.mean(floor_specific[mask, 0])),
+           # the same accelerometer rolled with the car body (what the passengers feel)
+           "floor_lateral_acceleration_carbody_frame_m_s2": float(side * np.mean(
+               floor_specific[mask, 0] * np.cos(roll[mask]) + floor_specific[mask, 1] * np.sin(roll[mask]))),
            "steady_s": float(mask.sum() * np.median(np.diff(t)))}
     for kind in ("guide", "stabilizing"):
         for label, side in (("outer", outer), ("inner", inner)):

@@ -70,6 +70,7 @@ class RunResult:
     safety: dict = field(default_factory=dict)
     force_components: dict = field(default_factory=dict)   # <tyre>_fx/_fy/_fz on the output grid, N
     curve: dict | None = None   # the steady-curve metrics of a curved route (None: none reached)
+    curved_route: bool = False  # side tyres unloading in a curve is physics, not an input error
 
     @property
     def real_time_factor(self) -> float:
@@ -88,8 +89,10 @@ class RunResult:
 
     @property
     def tyres_off_beam(self) -> list[str]:
-        """Tyres off the beam for more than :data:`LIFTOFF_WARNING_SHARE` of the record."""
-        return [k for k, share in self.liftoff_share.items() if share > LIFTOFF_WARNING_SHARE]
+        """Tyres off the beam for more than :data:`LIFTOFF_WARNING_SHARE` of the record (on a curved
+        route driving tyres only: a side tyre on the outside of a curve may unload for good)."""
+        return [k for k, share in self.liftoff_share.items() if share > LIFTOFF_WARNING_SHARE
+                and (not self.curved_route or k.startswith("driving_"))]
 
 
 @dataclass
@@ -200,13 +203,14 @@ def _add_curve_results(case: Case, model, solution, result: RunResult) -> None:
         on_output(solution.longitudinal_force))
     if route is None:
         return
+    result.curved_route = True
     roll = np.interp(t_out, solution.time, solution.carbody_rotation[:, 0])
     kin = frame_kinematics(route, s_c, speed, 0.0, 1.0 / run.sample_rate_hz)
     floor = np.array([0.0, 0.0, case.vehicle.car_body.floor_height])
-    relative = np.asarray(result.response.channels["carbody_centre_y"]) if "carbody_centre_y" in \
-        result.response.channels else 0.0
-    floor_lateral = point_acceleration(kin, floor)[:, 1] + relative - case.vehicle.gravity * kin["gravity"][:, 1]
-    result.curve = curve_metrics(route, case.vehicle, result.forces, t_out, s_c, speed, roll, floor_lateral,
+    channels = result.response.channels
+    relative = np.column_stack([np.asarray(channels.get(f"carbody_centre_{a}", np.zeros(len(t_out)))) for a in "yz"])
+    specific = point_acceleration(kin, floor)[:, 1:] + relative - case.vehicle.gravity * kin["gravity"][:, 1:]
+    result.curve = curve_metrics(route, case.vehicle, result.forces, t_out, s_c, speed, roll, specific,
                                  ramp_duration(case))
 
 
