@@ -48,6 +48,8 @@ def _compute(case: Case, speed_kmh: float, mode: str) -> dict:
     metrics["solver_wall_s"] = float(result.solver_wall_s)
     metrics["real_time_factor"] = float(result.real_time_factor)
     metrics["max_liftoff_s"] = float(max(result.liftoff_s.values(), default=0.0))
+    if result.curve is not None:   # a curved route's steady-curve metrics (empty cells where none is reached)
+        metrics.update({f"curve.{key}": value for key, value in result.curve.items()})
     return metrics
 
 
@@ -69,7 +71,9 @@ def run_task(case_data: dict, source: str, folder: str, speed_kmh: float, mode: 
         per car-body vertical channel, the running-safety indicators of
         :attr:`~monorail_exu.simulation.run.RunResult.safety` (``driving_tyre_load_ratio_max``,
         ...), ``solver_wall_s``, ``real_time_factor`` and ``max_liftoff_s`` (longest
-        lift-off of any tyre, s); ``linear``: ``monorail_exu.linear.path.linear_run_metrics``
+        lift-off of any tyre, s), on a curved route ``curve.<key>`` for each key of the run's
+        steady-curve metrics (:func:`monorail_exu.simulation.curve_results.curve_metrics`);
+        ``linear``: ``monorail_exu.linear.path.linear_run_metrics``
         with ``line_share=True`` (no tyre-force indicators). Both add ``task_wall_s``.
 
     Returns
