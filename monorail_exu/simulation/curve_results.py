@@ -78,13 +78,15 @@ def _side_extremes(forces: dict, kind: str, side: str) -> tuple[float, float]:
     return float(min(c.min() for c in cols)), float(max(c.max() for c in cols))
 
 
-def steady_mask(route, vehicle, s_carbody, t, settle_from_s: float) -> tuple[np.ndarray, object]:
+def steady_mask(route, vehicle, s_carbody, t, speed: float, settle_from_s: float) -> tuple[np.ndarray, object]:
     """Samples in the steady part of a curve (see the module docstring) and that curve's segment.
 
     Parameters
     ----------
     s_carbody, t : ndarray
         The car centre's route position (m) and the time (s) of each sample.
+    speed : float
+        m/s: when the car is inside the curve from the first sample on, the time it got there.
     settle_from_s : float
         Earliest time the settling may start from, s (the end of the route's fade-in).
     """
@@ -97,7 +99,8 @@ def steady_mask(route, vehicle, s_carbody, t, settle_from_s: float) -> tuple[np.
         inside = (s_carbody >= g.start_m + reach) & (s_carbody <= g.start_m + g.length_m - reach)
         if not np.any(inside):
             continue
-        t_in = max(float(t[np.argmax(inside)]), settle_from_s)
+        entered = t[0] - (s_carbody[0] - g.start_m - reach) / speed if inside[0] else t[np.argmax(inside)]
+        t_in = max(float(entered), settle_from_s)
         mask = inside & (t >= t_in + SETTLE_S)
         if mask.sum() > best.sum():
             best, segment = mask, g
@@ -131,7 +134,7 @@ def curve_metrics(route, vehicle, forces: dict, t, s_carbody, speed, roll, floor
     dict or None
         Keys of the README's metrics.json section (forces N, angles rad, accelerations m/s^2).
     """
-    mask, seg = steady_mask(route, vehicle, s_carbody, t, settle_from_s)
+    mask, seg = steady_mask(route, vehicle, s_carbody, t, speed, settle_from_s)
     if seg is None or mask.sum() * np.median(np.diff(t)) < MIN_STEADY_S:
         return None
     kappa, e = seg.kappa0, abs(seg.tan0)

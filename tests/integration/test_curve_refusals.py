@@ -90,6 +90,8 @@ def test_a_curved_run_writes_components_and_curve_metrics(tmp_path):
     v, phi = 60 / 3.6, np.arctan(0.06)
     a_u = v * v / 300 * np.cos(phi) - 9.81 * np.sin(phi)
     assert curve["radius_m"] == 300.0 and curve["superelevation"] == 0.06
+    # inside the curve from the start: steady from the fade-in's end (0.5 s) plus 3 s to the record's end (11 s)
+    assert curve["steady_s"] == pytest.approx(7.5, abs=0.01)
     assert curve["unbalanced_lateral_acceleration_m_s2"] == pytest.approx(a_u, rel=1e-12)
     assert curve["floor_lateral_acceleration_m_s2"] == pytest.approx(a_u, rel=0.02)
     assert curve["carbody_roll_rad"] > 0    # leaning out of the curve
