@@ -23,7 +23,7 @@ A run at varying speed (:mod:`monorail_exu.inputs.motion`) keeps the same matric
 at the profile's highest speed; the kernel evaluates the law at v(t) and the remainder
 carries the difference. The drive torque of the profile's acceleration acts on the driving
 tyres' spin coordinates (:mod:`monorail_exu.model.traction`), and the bodies carry the
-moving frame's inertial load -m a(t) (:func:`_add_frame_acceleration_loads`).
+moving frame's inertial load -m a(t) with a curved route's loads (:mod:`monorail_exu.model.frame_loads`).
 """
 from __future__ import annotations
 
@@ -111,7 +111,12 @@ class Model:
     pre_step: object = None        # the pre-step function set on mbs
     force_vector: np.ndarray | None = None  # the tyre element's force vector the pre-step last set
     motion: object = None          # Motion of a run at varying speed (None: constant speed)
-    frame_loads: list = field(default_factory=list)  # loads of the moving frame's acceleration
+    # the moving frame (model/frame_loads.py): the frame loads' element and its table; the tyre force components
+    frame_object: int | None = None
+    frame_table: np.ndarray | None = None
+    side_force: np.ndarray | None = None          # recorded slip-axis force per grid time and tyre, N
+    longitudinal_force: np.ndarray | None = None  # recorded longitudinal force (driving tyres), N
+    carbody_roll_sensor: int | None = None        # sensor of the car body's node rotation (frame loads)
 
     @property
     def step(self) -> float:
@@ -142,7 +147,7 @@ def _spring(mbs, body0, pos0, body1, pos1, point, stiffness, damping, offset=(0.
 
 def build_model(vehicle: Vehicle, speed_kmh: float, inputs: TyreInputs, harmonics: list[Harmonic] = (),
                 radius_deviation: bool = False, ramp_s: float = 0.0, record_forces: bool = True,
-                tyre_specs=None, motion=None) -> Model:
+                tyre_specs=None, motion=None, frame_table: np.ndarray | None = None) -> Model:
     """Build and assemble the vehicle at one speed, in static equilibrium.
 
     Parameters
@@ -163,7 +168,11 @@ def build_model(vehicle: Vehicle, speed_kmh: float, inputs: TyreInputs, harmonic
     motion : Motion, optional
         A run at varying speed (:class:`~monorail_exu.inputs.motion.Motion` on the inputs' grid):
         the tyres are linearized at its reference speed and read v(t) and s(t) per step, the
-        drive torque and the frame's inertial load follow a(t). ``speed_kmh`` is then ignored.
+        drive torque follows a(t). ``speed_kmh`` is then ignored.
+    frame_table : ndarray, shape (n_t, 6 (1 + n_bogies)), optional
+        The moving frame's loads on the car body and bogie nodes per grid time: a curved route's
+        and a speed profile's acceleration (:func:`~monorail_exu.model.frame_loads.frame_load_table`);
+        None: a straight beam at constant speed, no element.
     """
     if motion is not None and not motion.varying:
         motion = None
@@ -186,13 +195,15 @@ def build_model(vehicle: Vehicle, speed_kmh: float, inputs: TyreInputs, harmonic
     reservoir = (add_reservoir_branches(mbs, vehicle, nC, bogie_nodes, bending)
                  if vehicle.air_spring.model == "reservoir" else None)
     sensors = _add_sensors(mbs, vehicle, oC, bogie_bodies)
-    frame_loads = _add_frame_acceleration_loads(mbs, [oC, *bogie_bodies]) if motion is not None else []
+    curve = _add_route_loads(mbs, nC, bogie_nodes) if frame_table is not None else (None, None)
 
     mbs.Assemble()
     ltg = np.array(mbs.systemData.GetObjectLTGODE2(oT), dtype=int)
     model = Model(SC, mbs, vehicle, speed, tyres, oT, ltg, K_lin, C_lin, inputs, sensors, spring_sensors,
                   {"carbody": nC, "bogies": bogie_nodes, "spin": nS}, bending, list(harmonics),
-                  radius_deviation, ramp_s, reservoir=reservoir, motion=motion, frame_loads=frame_loads)
+                  radius_deviation, ramp_s, reservoir=reservoir, motion=motion)
+    model.frame_object, model.carbody_roll_sensor = curve
+    model.frame_table = frame_table
     model.pre_step = _make_pre_step(model, record_forces)
     mbs.SetPreStepUserFunction(model.pre_step)
     return model
@@ -261,6 +272,17 @@ def _add_tyres(mbs, vehicle: Vehicle, tyres: RollingTyreSet, bogie_nodes):
                                          stiffnessMatrix=K_lin + K_restraint, dampingMatrix=C_lin,
                                          forceVector=list(f0)))
     return oT, nS, K_lin, C_lin
+
+
+def _add_route_loads(mbs, carbody_node, bogie_nodes):
+    """A curved route: the carrier of its frame loads and a sensor of the car body's rotation
+    (its roll relative to the beam). Returns (object, sensor)."""
+    from monorail_exu.model.frame_loads import add_frame_load_element
+
+    obj = add_frame_load_element(mbs, [carbody_node, *bogie_nodes])
+    sensor = mbs.AddSensor(SensorNode(nodeNumber=carbody_node, outputVariableType=exu.OutputVariableType.Rotation,
+                                      storeInternal=True, writeToFile=False))
+    return obj, sensor
 
 
 def _add_sensors(mbs, vehicle: Vehicle, carbody, bogie_bodies) -> dict:
@@ -342,16 +364,18 @@ def _make_pre_step(model: Model, record: bool):
     spin_load = spin_load_per_acceleration(model.vehicle, tyres) if motion is not None else None
     floats, ints = pack_step_constants(tyres, force_map, model.tyre_coordinates, inputs.step, model.ramp_s,
                                        model.harmonics, model.radius_deviation, n_t, record, spin_load)
-    columns = [inputs.u, inputs.ud] if motion is None else [inputs.u, inputs.ud, motion.table()]
-    table = np.ascontiguousarray(np.hstack(columns))
-    frame_acceleration = _frame_acceleration_setter(model)
-    recorded = np.zeros((2, n_t, tyres.n)) if record else np.zeros((2, 1, 1))
+    blocks = [inputs.u, inputs.ud] + ([inputs.slip] if inputs.slip is not None else [])
+    table = np.ascontiguousarray(np.hstack(blocks + ([motion.table()] if motion is not None else [])))
+    recorded = np.zeros((4, n_t, tyres.n)) if record else np.zeros((2, 1, 1))
     if record:
         zero = np.zeros(tyres.n_q)
         v0 = None if motion is None else float(motion.speed[0])
-        f_n0, _, _, delta0 = tyres.contact_forces(zero, zero, *inputs.at(0.0), v=v0)
-        recorded[0, 0], recorded[1, 0] = f_n0, delta0
+        f_n0, f_s0, f_x0, delta0 = tyres.contact_forces(zero, zero, *inputs.at(0.0), v=v0,
+                                                        slip_input=inputs.slip_at(0.0))
+        recorded[0, 0], recorded[1, 0], recorded[2, 0] = f_n0, delta0, f_s0
+        recorded[3, 0, tyres.driving] = f_x0
         model.normal_force, model.deflection = recorded[0], recorded[1]
+        model.side_force, model.longitudinal_force = recorded[2], recorded[3]
     force = np.zeros(tyres.n_q)
     model.force_vector = force
     # the state is at the end of the previous call's step, unless that step was
@@ -363,46 +387,31 @@ def _make_pre_step(model: Model, record: bool):
         tyre_step(sd.GetODE2Coordinates(), sd.GetODE2Coordinates_t(), sd.GetODE2Coordinates_tt(), t, clock,
                   floats, ints, table, force, recorded)
         set_parameter(obj, "forceVector", force)
-        if frame_acceleration is not None:
-            frame_acceleration(t)
         model.last_time = t
         if t >= next_report[0] and model.progress is not None:
             next_report[0] += 1.0
             model.progress(t)
         return True
 
+    if model.frame_object is None:
+        return pre_step
+    return _with_frame_loads(model, pre_step)
+
+
+def _with_frame_loads(model: Model, tyre_pre_step):
+    """The pre-step of a moving frame (a curved route, a speed profile): the tyres' step, then
+    the frame loads of the step's end (:mod:`monorail_exu.model.frame_loads`), one more force vector set."""
+    from monorail_exu.model.frame_loads import table_row
+
+    table, step, obj = model.frame_table, model.inputs.step, model.frame_object
+    set_parameter = model.mbs.SetObjectParameter
+    last = len(table) - 1
+
+    def pre_step(mbs_, t):
+        tyre_pre_step(mbs_, t)
+        i = int(t / step + 0.5)
+        on_grid = abs(t / step - i) < 1e-6 and i <= last
+        set_parameter(obj, "forceVector", table[i] if on_grid else table_row(table, t, step))
+        return True
+
     return pre_step
-
-
-# -- the moving frame's inertial load in a run at varying speed ---------------------------
-# (one place: the frame's inertial loads of a route are to be routed through the same loads)
-def _add_frame_acceleration_loads(mbs, bodies) -> list:
-    """One mass-proportional load per rigid body for the frame's inertial load -m a(t) along x (zero at rest)."""
-    return [mbs.AddLoad(LoadMassProportional(markerNumber=mbs.AddMarker(MarkerBodyMass(bodyNumber=b)),
-                                             loadVector=[0.0, 0.0, 0.0])) for b in bodies]
-
-
-def _frame_acceleration_setter(model: Model):
-    """The per-step update of the frame loads: -a(t) along x, a at the grid time of t (None: constant speed).
-
-    The acceleration of a speed profile is constant between its points, so the loads are set
-    only when t leaves the grid interval of the current value (one comparison a step).
-    """
-    if model.motion is None or not model.frame_loads:
-        return None
-    time, acceleration = model.motion.time, model.motion.acceleration
-    changes = np.concatenate([[-np.inf], time[np.flatnonzero(np.diff(acceleration)) + 1] - 0.5 * model.step, [np.inf]])
-    set_load = model.mbs.SetLoadParameter
-    loads = model.frame_loads
-    interval = [0.0, -1.0]   # [from, to) of the value set; empty: nothing set yet
-
-    def set_frame_acceleration(t):
-        if interval[0] <= t < interval[1]:
-            return
-        k = int(np.searchsorted(changes, t, side="right")) - 1
-        interval[0], interval[1] = changes[k], changes[k + 1]
-        a = float(acceleration[min(max(int(round(t / model.step)), 0), len(time) - 1)])
-        for load in loads:
-            set_load(load, "loadVector", [-a, 0.0, 0.0])
-
-    return set_frame_acceleration

@@ -188,10 +188,10 @@ class RollingTyreSet:
         return J_n, J_s, G_s, J_x
 
     # -- the constitutive law --------------------------------------------------------
-    def contact_forces(self, q, qd, u, ud, dR=None, dRd=None, v=None):
-        return self.forces_and_slips(q, qd, u, ud, dR, dRd, v)[:4]
+    def contact_forces(self, q, qd, u, ud, dR=None, dRd=None, v=None, slip_input=None):
+        return self.forces_and_slips(q, qd, u, ud, dR, dRd, v, slip_input)[:4]
 
-    def forces_and_slips(self, q, qd, u, ud, dR=None, dRd=None, v=None):
+    def forces_and_slips(self, q, qd, u, ud, dR=None, dRd=None, v=None, slip_input=None):
         """Normal, lateral and longitudinal force of every tyre.
 
         Parameters
@@ -205,6 +205,9 @@ class RollingTyreSet:
         v : float, optional
             The running speed now, m/s, in a run at varying speed (default: :attr:`speed`): the
             slips' reference speed and the driving tyres' nominal spin v / R.
+        slip_input : ndarray, shape (n,), optional
+            Slip input tan(alpha) added to each tyre's instantaneous slip, dimensionless (a curved
+            beam's, :mod:`monorail_exu.inputs.route_inputs`).
 
         Returns
         -------
@@ -231,6 +234,8 @@ class RollingTyreSet:
         f_n += self.c * ddelta
         f_n[(f_n < 0.0) | (delta <= 0.0)] = 0.0
         tan_a = rates[n:2 * n] + disp[n:] if v is None else rates[n:2 * n] * (self.speed / v) + disp[n:]
+        if slip_input is not None:
+            tan_a = tan_a + slip_input
         # longitudinal slip; R_e - (R - delta0) = g (d_n - u) + (1 - g) dR
         d = self._d
         radius = d_n[d] - u[d]
@@ -278,10 +283,10 @@ class RollingTyreSet:
         """Generalized forces on q of the given tyre forces (virtual power)."""
         return self.force_matrix @ np.concatenate((f_n, f_s, f_x))
 
-    def forces(self, q, qd, u, ud, dR=None, dRd=None, v=None):
+    def forces(self, q, qd, u, ud, dR=None, dRd=None, v=None, slip_input=None):
         """Exact generalized tyre forces at (q, qd) and the inputs, shape (n_q,); ``v`` the
-        running speed now, m/s (default :attr:`speed`)."""
-        f_n, f_s, f_x, _, tan_a, kappa = self.forces_and_slips(q, qd, u, ud, dR, dRd, v)
+        running speed now, m/s (default :attr:`speed`), ``slip_input`` as in :meth:`forces_and_slips`."""
+        f_n, f_s, f_x, _, tan_a, kappa = self.forces_and_slips(q, qd, u, ud, dR, dRd, v, slip_input)
         out = self.generalized_forces(f_n, f_s, f_x)
         if self.n_lag:
             out[self.lag] += self.lag_forces(q, qd, tan_a, kappa, v)

@@ -69,6 +69,9 @@ class RunResult:
     solver_wall_s: float
     simulated_s: float
     safety: dict = field(default_factory=dict)
+    force_components: dict = field(default_factory=dict)   # <tyre>_fx/_fy/_fz on the output grid, N
+    curve: dict | None = None   # the steady-curve metrics of a curved route (None: none reached)
+    curved_route: bool = False  # side tyres unloading in a curve is physics, not an input error
 
     @property
     def real_time_factor(self) -> float:
@@ -87,8 +90,10 @@ class RunResult:
 
     @property
     def tyres_off_beam(self) -> list[str]:
-        """Tyres off the beam for more than :data:`LIFTOFF_WARNING_SHARE` of the record."""
-        return [k for k, share in self.liftoff_share.items() if share > LIFTOFF_WARNING_SHARE]
+        """Tyres off the beam for more than :data:`LIFTOFF_WARNING_SHARE` of the record (on a curved
+        route driving tyres only: a side tyre on the outside of a curve may unload for good)."""
+        return [k for k, share in self.liftoff_share.items() if share > LIFTOFF_WARNING_SHARE
+                and (not self.curved_route or k.startswith("driving_"))]
 
 
 @dataclass
@@ -191,6 +196,7 @@ def simulate_run(case: Case, speed_kmh: float | None, progress=None) -> RunResul
     forces, liftoff = _forces_at_output(model, solution, run.sample_rate_hz, run.run_in_s, run.duration_s)
     safety = _running_safety(model, solution, run.run_in_s, run.duration_s)
     result = RunResult(response, forces, liftoff, circumference, solution.wall_s, n_steps * settings.step_s, safety)
+    _add_curve_results(case, model, solution, result)
     _warn_tyres_off_beam(case, result)
     return result
 
@@ -208,6 +214,50 @@ def _add_frame_acceleration(response: Response, motion, t_start: float) -> None:
     for name in response.channels:
         if name.endswith("_x"):
             response.channels[name] = response.channels[name] + a
+
+
+def _add_curve_results(case: Case, model, solution, result: RunResult) -> None:
+    """The tyre force components of every run and, on a curved route, its steady-curve metrics
+    (:mod:`monorail_exu.simulation.curve_results`)."""
+    if solution.side_force is None:
+        return
+    from monorail_exu.model.frame_loads import frame_kinematics, point_acceleration
+    from monorail_exu.model.from_case import ramp_duration
+    from monorail_exu.simulation.curve_results import curve_metrics, tyre_force_components
+
+    run = case.run
+    t_rel = result.forces["time"]
+    t_out = run.run_in_s + t_rel
+    t_sim = solution.time[: min(len(solution.time), len(solution.normal_force))]
+    n = len(t_sim)
+
+    def on_output(a):
+        return np.column_stack([np.interp(t_out, t_sim, a[:n, i]) for i in range(a.shape[1])])
+
+    route = case.route
+    motion = model.motion
+    if motion is None:   # constant speed
+        speed = v_out = model.speed
+        s_c = case.track.start_position_m + speed * t_out
+    else:                # a speed profile: the curve metrics at the record's mean speed
+        v_out = np.interp(t_out, motion.time, motion.speed)
+        speed = float(np.mean(v_out))
+        s_c = case.track.start_position_m + np.interp(t_out, motion.time, motion.distance)
+    result.force_components = tyre_force_components(
+        model, route, s_c, on_output(solution.normal_force), on_output(solution.side_force),
+        on_output(solution.longitudinal_force))
+    if route is None:
+        return
+    result.curved_route = True
+    roll = np.interp(t_out, solution.time, solution.carbody_rotation[:, 0])
+    a_out = 0.0 if motion is None else np.interp(t_out, motion.time, motion.acceleration)
+    kin = frame_kinematics(route, s_c, v_out, a_out, 1.0 / run.sample_rate_hz)
+    floor = np.array([0.0, 0.0, case.vehicle.car_body.floor_height])
+    channels = result.response.channels
+    relative = np.column_stack([np.asarray(channels.get(f"carbody_centre_{a}", np.zeros(len(t_out)))) for a in "yz"])
+    specific = point_acceleration(kin, floor)[:, 1:] + relative - case.vehicle.gravity * kin["gravity"][:, 1:]
+    result.curve = curve_metrics(route, case.vehicle, result.forces, t_out, s_c, speed, roll, specific,
+                                 ramp_duration(case))
 
 
 def _warn_tyres_off_beam(case: Case, result: RunResult) -> None:
@@ -273,12 +323,14 @@ def case_metrics(case: Case, runs: list[RunResult]) -> dict:
     the beam for more than :data:`LIFTOFF_WARNING_SHARE` of the record, and ``safety``:
     the running-safety indicators of :attr:`RunResult.safety` plus ``sperling_line_share``
     per car-body vertical channel
-    (:func:`monorail_exu.simulation.metrics.line_share_by_channel`).
+    (:func:`monorail_exu.simulation.metrics.line_share_by_channel`); on a curved route also
+    ``curve``: the steady-curve metrics of :func:`monorail_exu.simulation.curve_results.curve_metrics`
+    (null where the record never reaches a steady curve).
 
     A run of ``run.speed_profile`` (``run_profile.csv``): ``speed_kmh`` is the record's mean
     speed, ``speed_min_kmh`` / ``speed_max_kmh`` its extremes and ``speed_profile`` true; the
     comfort metrics cover the whole record as recorded, and the out-of-round line quantities
-    are taken at the mean speed (a line that sweeps with the speed is smeared over its band).
+    (and on a curved route the curve metrics) are taken at the mean speed.
     """
     out = {"case": case.name, "runs": {}}
     for r in runs:
@@ -296,6 +348,8 @@ def case_metrics(case: Case, runs: list[RunResult]) -> dict:
         entry.update(run_metrics(r.response))
         entry["safety"] = {**r.safety,
                            "sperling_line_share": line_share_by_channel(r.response, r.rolling_circumference_m)}
+        if case.route is not None:
+            entry["curve"] = r.curve
         out["runs"][r.name] = entry
     return out
 
@@ -311,7 +365,8 @@ def write_case_results(result: CaseResult, folder: Path) -> None:
     if case.output.forces:
         (folder / "forces").mkdir()
         for r in result.runs:
-            write_columns(folder / "forces" / r.name.replace("run_", "forces_"), r.forces, fmt="%.9g")
+            write_columns(folder / "forces" / r.name.replace("run_", "forces_"), {**r.forces, **r.force_components},
+                          fmt="%.9g")
     if case.output.plots:
         from monorail_exu.simulation.run_plots import plot_run_spectra
 
