@@ -85,7 +85,7 @@ def test_kernel_equals_numpy_law(sigma, gain, method2, slip_input):
             dR[tyres.driving] = w[0] * r
             dRd[tyres.driving] = wd[0] * r + w[0] * rt * (V / r_roll + qd_p[spin])
         slip = inputs.slip_at(t)
-        expected, f_n, delta = reference(tyres, K, C, q_p, qd_p, u, ud, dR, dRd, slip_input=slip)
+        expected, f_n, delta = reference(tyres, K, C, q_p, qd_p, u, ud, dR, dRd, slip)
         assert np.max(np.abs(force - expected)) <= 1e-10 * np.max(np.abs(expected))
         assert clock[0] == t and clock[1] == t_n
         i = int(round(t / STEP))
