@@ -31,7 +31,11 @@ frame sits, in the bogie's frame, at the exact rigid-frame transform of P, off i
 nominal place by d(t) (about kappa x_b^2 / 2 laterally and the relative yaw kappa x_b
 times its arm). The connector (a Cartesian spring-damper with stiffness k and damping
 c per axis) then pulls with k d + c d' more than in the straight model: equal and
-opposite forces at its two points, as generalized forces on both bodies.
+opposite forces at its two points, as generalized forces on both bodies. With
+``air_spring.model: reservoir`` the reservoir branches and, where enabled, the car body's
+bending mode see the rigid-body deflections only, not d: d_z is symmetric and at most
+kappa x_b^2 / 2 sin(phi) (2.3 mm on 300 m at 6 %), and a reservoir branch carries no
+steady force, so this touches the dynamics in transitions only.
 
 All of it is a table on the step grid: one force vector per step over the nodes of the
 car body and the bogies, set by the model's pre-step on one ``ObjectGenericODE2`` without
