@@ -236,3 +236,16 @@ def test_transition_at_low_speed_follows_the_curvature_ramp():
     assert np.min(np.abs(lat[window])) < 0.1 * steady_lat
     assert np.max(np.abs(f_y[window] - lat[window])) < 0.05 * steady_lat
     assert np.max(np.abs(f_z[window] - vert[window])) < 5e-3 * vert[-2]
+
+
+def test_the_car_body_spans_the_chord(steady):
+    """At the balance speed the car body carries no lateral load, so its air springs sit undeflected
+    laterally: the car-body spring points lie x_b^2 / (2 R) cos(phi) inward of the bogies' (38 mm)."""
+    case, _, q = steady[BALANCE_KMH]
+    veh = case.vehicle
+    h_s, h_c, h_b = veh.air_spring.height, veh.car_body.cog_height, veh.bogie.cog_height
+    chord = (veh.bogie.spacing / 2) ** 2 / (2 * R) * np.cos(PHI)
+    carbody_point = q[1] - q[3] * (h_s - h_c)
+    for b in (0, 1):
+        y_b, rx_b = q[7 + 6 * b], q[9 + 6 * b]
+        assert carbody_point - (y_b - rx_b * (h_s - h_b)) == pytest.approx(chord, rel=0.02)
