@@ -1,5 +1,10 @@
 """The ``synth`` command: ``monorail-exu synth --effect EFFECT [parameters] --out DATASET``.
 
+A second ``--effect`` withholds a further effect in the same data set. Each parameter
+flag goes to the given effect that takes it; a flag that more than one of them takes is
+refused, and such parameters are given inline instead:
+``--effect wheel_polygon:order=3,amplitude_mm=0.4 --effect beam_span:amplitude_mm=3``.
+
 Parses the flags, calls :func:`monorail_exu.diagnosis.synth.synthesize`, prints a line
 per run and writes the truth only to an explicit ``--truth FILE`` outside the data set.
 A bad flag raises :class:`~monorail_exu.errors.UsageError` before anything is written (the
@@ -38,11 +43,13 @@ _TEXT_FLAGS = ("bogie", "axle", "parameter")
 def add_synth_parser(subparsers) -> argparse.ArgumentParser:
     """Add the ``synth`` sub-command to the ``monorail-exu`` parser's subparsers."""
     s = subparsers.add_parser(
-        "synth", help="make a synthetic field test (measured data set) with one known effect",
+        "synth", help="make a synthetic field test (measured data set) with known effects",
         description="Simulate the baseline car with one known effect plus realistic nuisances (own track "
                     "seed and scale, parameter scatter, sensor noise) and write a monorail-measurement/1 "
                     "data set. The truth is written only with --truth, outside the data set.")
-    s.add_argument("--effect", required=True, help=f"one of: {', '.join(CATALOGUE)}")
+    s.add_argument("--effect", required=True, action="append", metavar="EFFECT[:KEY=X,...]",
+                   help=f"one of: {', '.join(CATALOGUE)}; give it twice to withhold two effects in one data set "
+                        "(parameters inline after a colon, or with the flags below)")
     g = s.add_argument_group("effect parameters")
     for key, text in _PARAMETER_FLAGS.items():
         g.add_argument(flag(key), dest=key, metavar="TEXT" if key in _TEXT_FLAGS else "X", help=text)
@@ -92,6 +99,48 @@ def _parse_noise(text: str | None):
     return out
 
 
+def _inline(text: str) -> tuple[str, dict[str, Any]]:
+    """``NAME`` or ``NAME:key=value,...`` of ``--effect`` (keys with _ or -)."""
+    name, sep, rest = text.partition(":")
+    params: dict[str, Any] = {}
+    for item in rest.split(",") if sep else ():
+        key, eq, value = item.partition("=")
+        key = key.strip().replace("-", "_")
+        if not eq or not key:
+            raise UsageError(f"--effect {text}: expected NAME:KEY=X,... (got {item!r})")
+        if key == "in_phase":
+            if value.strip().lower() not in ("true", "false"):
+                raise UsageError(f"--effect {name}: in_phase must be true or false (got {value!r})")
+            params[key] = value.strip().lower() == "true"
+        else:
+            params[key] = value.strip() if key in _TEXT_FLAGS else _float_arg(f"--effect {name}: {key}", value)
+    return name.strip(), params
+
+
+def _effects(args) -> list[tuple[str, dict[str, Any]]]:
+    """Every ``--effect`` with its parameters: inline ones, then the flags of the
+    effect that takes them (a flag two given effects take is refused)."""
+    effects = [_inline(text) for text in args.effect]
+    flags: dict[str, Any] = {}
+    for key in _PARAMETER_FLAGS:
+        value = getattr(args, key, None)
+        if value is not None:
+            flags[key] = value if key in _TEXT_FLAGS else _float_arg(flag(key), value)
+    if args.in_phase:
+        flags["in_phase"] = True
+    if len(effects) == 1:
+        effects[0][1].update({k: v for k, v in flags.items() if k not in effects[0][1]})
+        return effects
+    for key, value in flags.items():
+        takers = [(name, params) for name, params in effects
+                  if name in CATALOGUE and key in [q.name for q in CATALOGUE[name].parameters]]
+        if len(takers) != 1:
+            which = " and ".join(f"--effect {name}" for name, _ in takers) or "none of the given effects"
+            raise UsageError(f"{flag(key)}: taken by {which}; give it inline, e.g. --effect NAME:{key}=X")
+        takers[0][1].setdefault(key, value)
+    return effects
+
+
 def _inside(path: Path, folder: Path) -> bool:
     path, folder = path.resolve(), folder.resolve()
     return path == folder or folder in path.parents
@@ -99,13 +148,7 @@ def _inside(path: Path, folder: Path) -> bool:
 
 def synth_command(args) -> int:
     """``monorail-exu synth``: parse the flags, call :func:`synthesize`, write the truth."""
-    parameters: dict[str, Any] = {}
-    for key in _PARAMETER_FLAGS:
-        value = getattr(args, key, None)
-        if value is not None:
-            parameters[key] = value if key in _TEXT_FLAGS else _float_arg(flag(key), value)
-    if args.in_phase:
-        parameters["in_phase"] = True
+    (effect, parameters), *also = _effects(args)
     try:
         speeds = [float(v) for v in args.speeds.split(",") if v.strip()]
     except ValueError:
@@ -127,7 +170,7 @@ def synth_command(args) -> int:
             raise UsageError(f"--truth {truth_path}: exists (use --force to replace it)")
         check_file_target(truth_path, force=True)   # a path under a file, no permission
     result = synthesize(
-        args.effect, parameters, speeds_kmh=speeds, out=out,
+        effect, parameters, speeds_kmh=speeds, out=out, also=also,
         duration_s=_float_arg("--duration-s", args.duration_s),
         sample_rate_hz=_float_arg("--sample-rate-hz", args.sample_rate_hz),
         channels=args.channels, seed=int(seed_text), noise_density=_parse_noise(args.noise_density),

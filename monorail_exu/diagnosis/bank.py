@@ -231,3 +231,82 @@ class ModelBank:
             return out
 
         return self._fixed.get_or(key, make)
+
+
+def merged_changes(*changes: dict | None) -> dict | None:
+    """Dotted-key changes applied one after the other (a later key replaces an earlier
+    one), None for none."""
+    out: dict = {}
+    for c in changes:
+        out.update(c or {})
+    return out or None
+
+
+class LayeredBank:
+    """A :class:`ModelBank` seen with effects already fitted in its baseline.
+
+    A further effect is fitted on top of the effects chosen before it (``verdict.also``
+    of ``docs/diagnosis-output.md``): every fitter works unchanged on this bank, whose
+    baseline is the parent's baseline with the earlier effects' case variant (their
+    dotted-key changes, merged in order) and their deterministic content (lines,
+    transients) added to its fixed content. Systems, tables and spectra are the parent's
+    (shared caches).
+
+    Parameters
+    ----------
+    parent : ModelBank
+    changes : dict or None
+        The earlier effects' case variant (merged dotted-key changes).
+    extras : list of callable
+        The earlier effects' deterministic content, ``record -> (n_channels_of_record,
+        n_band)``, each evaluated through the vehicle it was fitted with.
+    """
+
+    def __init__(self, parent: ModelBank, changes: dict | None, extras: list):
+        self.parent = parent
+        self.prior_changes = dict(changes or {})
+        self.extras = [e for e in extras if e is not None]
+        self.channels = parent.channels
+        self.base_case = parent.case(self.prior_changes or None)
+        self._extra = _LRU(512)
+
+    def _with(self, changes: dict | None) -> dict | None:
+        return merged_changes(self.prior_changes, changes)
+
+    def case(self, changes: dict | None = None) -> Case:
+        """The layered baseline with ``changes`` (cached by the parent)."""
+        return self.parent.case(self._with(changes))
+
+    def system(self, changes: dict | None, speed_kmh: float) -> LinearSystem:
+        """The linearized variant at one speed (cached by the parent)."""
+        return self.parent.system(self._with(changes), speed_kmh)
+
+    def smear(self, grid: WelchGrid, speed: float):
+        """The parent's smear matrix."""
+        return self.parent.smear(grid, speed)
+
+    def track_band(self, changes: dict | None, record: Record) -> np.ndarray:
+        """Track response of the variant on the band bins (see :meth:`ModelBank.track_band`)."""
+        return self.parent.track_band(self._with(changes), record)
+
+    def track_noise_band(self, changes: dict | None, record: Record) -> np.ndarray:
+        """Track response of the variant on the noise bins (see :meth:`ModelBank.track_noise_band`)."""
+        return self.parent.track_noise_band(self._with(changes), record)
+
+    def driving_table(self, changes: dict | None, speed_kmh: float, delayed: bool):
+        """Driving-tyre transfer table of the variant (see :meth:`ModelBank.driving_table`)."""
+        return self.parent.driving_table(self._with(changes), speed_kmh, delayed)
+
+    def has_fixed_content(self) -> bool:
+        """Whether the layered baseline carries deterministic content."""
+        return bool(self.extras) or self.parent.has_fixed_content()
+
+    def fixed_content(self, changes: dict | None, record: Record) -> np.ndarray | float:
+        """The parent's fixed content of the variant plus the earlier effects' content,
+        (n_channels_of_record, n_band)."""
+        own = self.parent.fixed_content(self._with(changes), record)
+        if not self.extras:
+            return own
+        key = (record.name, record.t0_s)
+        extra = self._extra.get_or(key, lambda: sum(e(record) for e in self.extras))
+        return own + extra

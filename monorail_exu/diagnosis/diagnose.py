@@ -14,6 +14,10 @@
    shrinks it most, or ``none`` when nothing beats the noise: the hold-out gap of the
    baseline is below :data:`NONE_GAP_DB`, or the best effect leaves more than
    :data:`NONE_RATIO` of it.
+5. Further effects. Forward selection of effects on top of the verdict, each kept if it
+   shrinks the hold-out gap left before it by at least 30 % (``verdict.also``,
+   :mod:`.further`); ``shrinkage.after`` and the fitted spectra are those of the model
+   with all of them.
 
 Optionally (``confirm=True``) the verdict's deterministic part (its lines or transient)
 is simulated in the time domain at every hold-out speed with a smooth track and its
@@ -35,6 +39,7 @@ from monorail_exu.diagnosis.bank import ModelBank
 from monorail_exu.diagnosis.characterise import Characterisation, characterise
 from monorail_exu.diagnosis.effects import CATALOGUE, EFFECTS, FITTERS
 from monorail_exu.diagnosis.fitting import Context, Fit, baseline_circumference
+from monorail_exu.diagnosis.further import FurtherEffect, further_effects
 from monorail_exu.diagnosis.locate import Peak, base_model, candidate_exclusions, find_peaks, fit_nuisance
 from monorail_exu.diagnosis.records import Record, build_records, check_lengths
 from monorail_exu.errors import CaseError, MeasurementError
@@ -96,7 +101,8 @@ class Diagnosis:
         Every effect tried, best first.
     verdict : HypothesisResult
     before, after : float
-        Hold-out gap of the baseline and of the verdict, dB.
+        Hold-out gap of the baseline and of the fitted model (the verdict and any further
+        effects), dB.
     fit_runs, holdout_runs : list of str
     runs : list of Record
         The whole runs (for spectra and plots).
@@ -105,6 +111,8 @@ class Diagnosis:
         Time-domain check of the verdict (see :func:`confirm_in_time_domain`).
     timing_s : dict
         Wall time per step.
+    also : list of FurtherEffect
+        Further effects on top of the verdict, in the order chosen (``verdict.also``).
     """
 
     dataset: str
@@ -126,6 +134,12 @@ class Diagnosis:
     confirmation: dict | None = None
     timing_s: dict = field(default_factory=dict)
     warnings: list = field(default_factory=list)
+    also: list = field(default_factory=list)
+
+    @property
+    def fitted(self) -> Fit:
+        """The fitted model: the verdict with every further effect."""
+        return self.also[-1].model if self.also else self.verdict.fit
 
     @property
     def ratio(self) -> float:
@@ -137,8 +151,8 @@ class Diagnosis:
 
     def model_spectra(self, record: Record, effect: str | None = None) -> np.ndarray:
         """Model PSD of a record on the band bins (baseline for ``none``, default the
-        verdict), (n_channels, n_band)."""
-        fit = self.verdict.fit if effect is None else self.fit_of(effect)
+        fitted model: the verdict with every further effect), (n_channels, n_band)."""
+        fit = self.fitted if effect is None else self.fit_of(effect)
         return fit.model(self.bank, record)
 
     def to_dict(self) -> dict:
@@ -165,12 +179,13 @@ class Diagnosis:
             "format": FORMAT,
             "dataset": self.dataset,
             "baseline": self.baseline,
-            "track_scale": round(float(verdict.fit.nuisance.track_scale), 4),
+            "track_scale": round(float(self.fitted.nuisance.track_scale), 4),
             "noise_floor": {k: float(f"{v:.4g}") for k, v in self.noise_floor.items()},
             "gap": gap,
             "hypotheses": [h.as_dict() for h in self.hypotheses],
             "verdict": {"effect": verdict.effect,
-                        "parameters": contract_parameters(verdict.effect, verdict.fit.parameters)},
+                        "parameters": contract_parameters(verdict.effect, verdict.fit.parameters),
+                        **also_entries(self.also)},
             "shrinkage": {
                 "metric": METRIC,
                 "fit_runs": list(self.fit_runs),
@@ -197,6 +212,15 @@ def contract_parameters(effect: str, parameters: dict) -> dict:
     """The parameters of an effect as the output contract names them."""
     keys = CATALOGUE[effect].reported if effect in CATALOGUE else ()
     return {k: v for k, v in plain(parameters).items() if k in keys}
+
+
+def also_entries(also: list[FurtherEffect]) -> dict:
+    """``{"also": [{"effect", "parameters"}, ...]}`` of the further effects; empty (the
+    key absent) when there are none."""
+    if not also:
+        return {}
+    return {"also": [{"effect": a.effect, "parameters": contract_parameters(a.effect, a.fit.parameters)}
+                     for a in also]}
 
 
 def extra_parameters(effect: str, parameters: dict) -> dict:
@@ -393,16 +417,19 @@ def diagnose(measurement, baseline=None, *, effects=EFFECTS, confirm: bool = Tru
     ordered = sorted(results, key=lambda h: (-h.score, h.gap_after, EFFECTS.index(h.effect)))
     if verdict.effect == "none":
         ordered = [results[0]] + [h for h in ordered if h.effect != "none"]
-    after = verdict.gap_after
-    log.info("verdict %s: hold-out gap %.3f -> %.3f dB", verdict.effect, before, after)
+    log.info("verdict %s: hold-out gap %.3f -> %.3f dB", verdict.effect, before, verdict.gap_after)
+
+    # 5: further effects on top of the verdict
+    also = _further_effects(ctx, verdict, effects, timing)
+    after = also[-1].gap_after if also else verdict.gap_after
 
     diagnosis = Diagnosis(
         dataset=str(measurement.folder) if dataset is None else str(dataset), baseline=_baseline_name(case, baseline),
-        track_scale=verdict.fit.nuisance.track_scale,
+        track_scale=(also[-1].model if also else verdict.fit).nuisance.track_scale,
         noise_floor={c: float(v) for c, v in zip(channels, nuisance.noise)},
         peaks=peaks, character=character, hypotheses=ordered, verdict=verdict, before=before, after=after,
         fit_runs=[r.name for r in fit_records], holdout_runs=[r.name for r in hold_records],
-        runs=runs, pieces=pieces, bank=bank, measurement=measurement, timing_s=timing, warnings=notes)
+        runs=runs, pieces=pieces, bank=bank, measurement=measurement, timing_s=timing, warnings=notes, also=also)
     if confirm and verdict.effect != "none":
         t0 = time.perf_counter()
         try:
@@ -415,6 +442,18 @@ def diagnose(measurement, baseline=None, *, effects=EFFECTS, confirm: bool = Tru
         timing["confirm"] = time.perf_counter() - t0
     timing["total"] = time.perf_counter() - t_start
     return diagnosis
+
+
+def _further_effects(ctx: Context, verdict: HypothesisResult, effects, timing: dict) -> list[FurtherEffect]:
+    """``verdict.also``: effects on top of the verdict (none on a verdict ``none``)."""
+    if verdict.effect == "none":
+        return []
+    t0 = time.perf_counter()
+    also = further_effects(ctx, verdict.fit, verdict.gap_after, FITTERS, effects, NONE_GAP_DB, timing)
+    timing["further effects"] = time.perf_counter() - t0
+    for a in also:
+        log.info("also %s %s: hold-out gap %.3f -> %.3f dB", a.effect, a.fit.parameters, a.gap_before, a.gap_after)
+    return also
 
 
 def _baseline_name(case: Case, baseline) -> str:

@@ -17,7 +17,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from monorail_exu.diagnosis.bank import ModelBank
+from monorail_exu.diagnosis.bank import ModelBank, merged_changes
 from monorail_exu.diagnosis.gap import channel_mean_square_db, gap_db
 from monorail_exu.diagnosis.lines import BOGIES, bogie_circumference
 from monorail_exu.diagnosis.locate import Nuisance, base_model, fit_track_scale
@@ -93,6 +93,33 @@ class Fit:
     def gap(self, bank: ModelBank, records: list[Record]) -> float:
         """The gap metric of this model over records, dB."""
         return gap_db((r.band_psd, self.model(bank, r), r.n_segments) for r in records)
+
+
+class SummedContent:
+    """The deterministic content of several effects added, ``record -> (n_channels, n_band)``."""
+
+    def __init__(self, parts):
+        self.parts = [p for p in parts if p is not None]
+
+    def __call__(self, record: Record) -> np.ndarray:
+        return sum(p(record) for p in self.parts)
+
+
+def combined_fit(fits: list[Fit]) -> Fit:
+    """One model of several effects fitted in turn, each on top of those before it.
+
+    Its model spectrum on the parent bank is the baseline variant of every effect's
+    changes (merged in order) with the nuisances of the last one (each was fitted with
+    the nuisances of the model before it, refitted where the effect changes the
+    vehicle), plus every effect's deterministic content. The effect name, parameters and
+    details are the first's (the verdict's).
+    """
+    if len(fits) == 1:
+        return fits[0]
+    first, last = fits[0], fits[-1]
+    extras = [f.extra for f in fits if f.extra is not None]
+    return Fit(first.effect, dict(first.parameters), last.nuisance, merged_changes(*(f.changes for f in fits)),
+               SummedContent(extras) if extras else None, first.detail, last.fit_objective)
 
 
 def objective(bank: ModelBank, records: list[Record], model_fn) -> float:

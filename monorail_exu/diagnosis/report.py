@@ -90,7 +90,7 @@ def write_spectra(diagnosis, folder: Path) -> list[Path]:
 def _model_psd_to_40(diagnosis, record: Record, effect: str | None) -> tuple[np.ndarray, np.ndarray]:
     """Model PSD from 0.5 Hz up to min(40 Hz, fs/2): the band bins, then the noise-band
     bins (track response unsmeared plus noise floor)."""
-    fit = diagnosis.verdict.fit if effect is None else diagnosis.fit_of(effect)
+    fit = diagnosis.fitted if effect is None else diagnosis.fit_of(effect)
     f = record.grid.band_hz
     S = fit.model(diagnosis.bank, record)
     mask = record.grid.noise_band
@@ -229,23 +229,24 @@ def figure_peaks_vs_speed(diagnosis) -> Figure:
     ax = fig.add_subplot()
     speeds = [r.speed_kmh for r in diagnosis.runs]
     v = np.linspace(max(1.0, min(speeds) * 0.9), max(speeds) * 1.1, 50)
-    fit = diagnosis.verdict.fit
+    chosen = _chosen_fits(diagnosis)
     c_nom = float(np.mean(list(diagnosis.bank.system(None, speeds[0]).rolling_circumference)))
-    c = float(fit.parameters.get("rolling_circumference_m", c_nom))
+    c = next((float(f.parameters["rolling_circumference_m"]) for f in chosen
+              if "rolling_circumference_m" in f.parameters), c_nom)
     x_text = v[0] + 0.02 * (v[-1] - v[0])
     for n in range(1, 7):
         ax.plot(v, n * v / 3.6 / c, color="0.6", lw=0.8, ls="--", label="n v / C" if n == 1 else None)
         f_end = n * v[-1] / 3.6 / c
         if f_end < 20:
             ax.text(v[-1], f_end, f"{n}v/C ", fontsize=7, color="0.4", ha="right", va="bottom")
-    if fit.effect == "beam_span":
-        L = float(fit.parameters["span_m"])
+    for span in (f for f in chosen if f.effect == "beam_span"):
+        L = float(span.parameters["span_m"])
         for k in range(1, 9):
             ax.plot(v, k * v / 3.6 / L, color="tab:green", lw=0.8, ls=":",
                     label=f"k v / L, L = {L:.1f} m" if k == 1 else None)
     shown: list[float] = []
     for label, f in sorted(_mode_lines(diagnosis), key=lambda x: x[1]):
-        if fit.effect != "carbody_flexible_mode" and label == "fitted bending":
+        if all(f.effect != "carbody_flexible_mode" for f in chosen) and label == "fitted bending":
             continue
         ax.axhline(f, color="tab:purple", lw=0.6, alpha=0.6)
         if all(abs(f - g) > 0.35 for g in shown):
@@ -304,7 +305,8 @@ def figure_spectra(diagnosis, record: Record) -> Figure:
         j = record.channels.index(ch)
         ax.semilogy(f, record.band_psd[j], color="k", lw=1.2, label="measured")
         ax.semilogy(f, base[j], color="tab:blue", lw=1, ls="--", label="baseline")
-        ax.semilogy(f, fitted[j], color="tab:red", lw=1, label=f"fitted ({diagnosis.verdict.effect})")
+        ax.semilogy(f, fitted[j], color="tab:red", lw=1,
+                    label=f"fitted ({' + '.join(h.effect for h in _chosen_fits(diagnosis))})")
         ax.set_ylabel("PSD [(m/s²)²/Hz]")
         ax.set_title(f"{ch}, {record.name}", fontsize=9)
         ax.grid(True, which="both", alpha=0.3)
@@ -337,6 +339,47 @@ def figure_sperling(rows: list[dict]) -> Figure | None:
 # --------------------------------------------------------------------------------------
 # the report
 # --------------------------------------------------------------------------------------
+def _chosen_fits(diagnosis) -> list:
+    """The verdict's fit and those of the further effects, in the order chosen."""
+    return [diagnosis.verdict.fit] + [a.fit for a in diagnosis.also]
+
+
+def gap_shares(diagnosis) -> list[dict]:
+    """Each effect's share of the hold-out gap: the verdict, then every further effect.
+
+    Returns
+    -------
+    list of dict
+        ``effect``, ``parameters`` (the contract's), ``gap_before`` and ``gap_after`` (dB,
+        the hold-out gap of the model before and after adding it) and ``share``: the
+        shrinkage it contributes as a fraction of the baseline's gap (the shares add up
+        to ``1 - ratio``).
+    """
+    from monorail_exu.diagnosis.diagnose import contract_parameters
+
+    v = diagnosis.verdict
+    steps = [(v.fit, diagnosis.before, v.gap_after)] + [(a.fit, a.gap_before, a.gap_after) for a in diagnosis.also]
+    total = diagnosis.before
+    return [{"effect": fit.effect, "parameters": contract_parameters(fit.effect, fit.parameters),
+             "gap_before": before, "gap_after": after, "share": (before - after) / total if total > 0 else 0.0}
+            for fit, before, after in steps]
+
+
+def shares_text(diagnosis) -> list[str]:
+    """The effects' shares of the gap as Markdown lines (none without further effects)."""
+    if not diagnosis.also:
+        return []
+    lines = ["Further effects (`verdict.also`): each was fitted on the fit records on top of the effects before "
+             "it and kept because it shrinks the hold-out gap left by them by at least 30 %. Each effect's share "
+             "of the gap is the shrinkage it contributes, as a fraction of the baseline's gap.", "",
+             "| order | effect | parameters | gap before [dB] | gap after [dB] | share of the gap |",
+             "|---|---|---|---|---|---|"]
+    for k, row in enumerate(gap_shares(diagnosis), 1):
+        lines.append(f"| {k} | {row['effect']} | {_fmt_params(row['parameters'])} | {row['gap_before']:.3f} | "
+                     f"{row['gap_after']:.3f} | {100 * row['share']:.1f} % |")
+    return lines + [""]
+
+
 def _fmt_params(p: dict) -> str:
     return ", ".join(f"{k} = {v:.4g}" if isinstance(v, float) else f"{k} = {v}" for k, v in p.items()) or "-"
 
@@ -410,12 +453,14 @@ def write_report(diagnosis, folder: Path) -> Path:
         "",
         "## Verdict",
         "",
-        f"**{v['effect']}**: {_fmt_params(v['parameters'])}",
+        f"**{v['effect']}**: {_fmt_params(v['parameters'])}"
+        + "".join(f"; also **{a['effect']}**: {_fmt_params(a['parameters'])}" for a in v.get("also", [])),
         "",
         f"Hold-out gap `{s['metric']}`: {s['before']:.3f} dB with the baseline, {s['after']:.3f} dB with the "
-        f"verdict (ratio {s['ratio']:.3f}). Fitted on {', '.join(s['fit_runs'])}; judged on "
-        f"{', '.join(s['holdout_runs'])}.",
+        f"verdict{' and the further effects' if diagnosis.also else ''} (ratio {s['ratio']:.3f}). Fitted on "
+        f"{', '.join(s['fit_runs'])}; judged on {', '.join(s['holdout_runs'])}.",
         "",
+        *shares_text(diagnosis),
         "Rule for `none`: the verdict is `none` when the baseline's hold-out gap is below "
         f"{_none_gap():g} dB or the best effect leaves more than {_none_ratio():g} of it.",
         "",

@@ -4,7 +4,8 @@
 simulates the baseline car with one known effect added (the effect catalogue of
 ``docs/diagnosis-output.md``) and writes the runs in the measured-data format
 (``monorail-measurement/1``), so that a diagnosis can be checked against a known
-answer, the *truth*.
+answer, the *truth*. Further effects can be withheld in the same data set (``also``;
+a second ``--effect``): two effects at once, as ``verdict.also`` reports them.
 
 A field test is unkind; so is the generator, reproducibly from one ``seed``:
 
@@ -219,12 +220,87 @@ def _noise_densities(noise_density, names: list[str]) -> dict[str, float]:
 # ----------------------------------------------------------------------------
 
 
+def _effect_list(effect: str, parameters: dict | None, also) -> list[tuple[str, dict]]:
+    """The effects of a data set with their checked parameters: the first, then ``also``.
+
+    Raises
+    ------
+    CaseError
+        An entry of ``also`` that is not ``(effect, parameters)`` or a mapping with
+        ``effect`` (and ``parameters``), ``none`` beside another effect, an effect twice.
+    """
+    items = [(effect, parameters)]
+    for entry in also or ():
+        if isinstance(entry, dict):
+            unknown = set(entry) - {"effect", "parameters"}
+            if "effect" not in entry or unknown:
+                raise CaseError(f"--effect: a further effect is {{effect: NAME, parameters: {{...}}}} (got {entry!r})")
+            items.append((entry["effect"], entry.get("parameters")))
+        elif isinstance(entry, (list, tuple)) and len(entry) in (1, 2):
+            items.append((entry[0], entry[1] if len(entry) == 2 else None))
+        else:
+            raise CaseError(f"--effect: a further effect is (NAME, parameters) (got {entry!r})")
+    names = [name for name, _ in items]
+    if len(items) > 1 and "none" in names:
+        raise CaseError("--effect none: cannot be combined with another effect")
+    for name in names:
+        if names.count(name) > 1:
+            raise CaseError(f"--effect {name}: given twice (each effect once)")
+    return [(name, get_effect(name).with_defaults(q)) for name, q in items]
+
+
+def _effect_changes(effect: str, p: dict, case: Case, base: Case, speeds: list[float], duration_s: float,
+                    driving: list[str], seed: int) -> tuple[dict, dict, list[str] | None]:
+    """One effect put on a case by its catalogue function.
+
+    Returns
+    -------
+    changes : dict
+        Dotted-key changes of ``case``.
+    details : dict
+        The effect's specifics for the truth.
+    worn_tyres : list of str or None
+        The tyres that carry a wheel effect (None for the other effects).
+    """
+    if effect in ("wheel_oor", "wheel_polygon"):
+        runouts, details = wheel.layout(effect, p, driving, seed)
+        return wheel.changes(case, runouts), details, [e["tyres"] for e in runouts]
+    if effect == "beam_span":
+        return beam_span.changes(case, p["span_m"], p["amplitude_mm"]), {}, None
+    if effect == "carbody_flexible_mode":
+        return flexible_mode.changes(case, p["frequency_hz"], p["damping_ratio"], p.get("modal_mass_kg")), {}, None
+    if effect == "parameter_mismatch":
+        return mismatch.changes(case, p["parameter"], p["factor"]), {}, None
+    if effect == "local_defect":
+        x0 = base.track.start_position_m
+        spans = [(v, x0 + v / 3.6 * base.run.run_in_s, x0 + v / 3.6 * (base.run.run_in_s + duration_s))
+                 for v in speeds]
+        inside = [v for v, a, b in spans if a <= p["position_m"] <= b]
+        if not inside:
+            ranges = ", ".join(f"{v:g} km/h: {a:.1f}-{b:.1f} m" for v, a, b in spans)
+            raise CaseError(f"--effect local_defect: --position-m {p['position_m']:g} m is outside the recorded "
+                            f"track of every run ({ranges})")
+        changes = local_defect.changes(case, p["position_m"], p["depth_mm"], p["length_m"])
+        return changes, {"runs_with_defect": [f"run_{v:g}kmh.csv" for v in inside]}, None
+    return {}, {}, None
+
+
+def _truth_parameters(effect: str, p: dict, case: Case, details: dict, driving: list[str]) -> dict:
+    """What a diagnosis should report for one effect of the simulated case."""
+    if effect in ("wheel_oor", "wheel_polygon"):
+        return wheel.truth(case, p, details, driving)
+    if effect == "carbody_flexible_mode":
+        return {"frequency_hz": p["frequency_hz"], "damping_ratio": p["damping_ratio"],
+                "modal_mass_kg": flexible_mode.modal_mass_of(case)}
+    return {k: v for k, v in p.items()}
+
+
 def synthesize(effect: str, parameters: dict | None = None, speeds_kmh=(40, 50, 60), out=None,
                duration_s: float = 30.0, sample_rate_hz: float = 200.0, channels=None, seed: int = 0,
                noise_density=None, scatter: float = 0.03, track_scale: float | None = None,
-               worn_mm: float = 0.0, base_case=None, *, force: bool = False,
+               worn_mm: float = 0.0, base_case=None, *, also=(), force: bool = False,
                progress: bool = False) -> SynthResult:
-    """Simulate a field test with one known effect and write it as a measured data set.
+    """Simulate a field test with one known effect (or more) and write it as a measured data set.
 
     Parameters
     ----------
@@ -281,6 +357,11 @@ def synthesize(effect: str, parameters: dict | None = None, speeds_kmh=(40, 50, 
     base_case : Case, dict or path, optional
         The baseline to start from; default :func:`base_case_dict`. Its run-in, solver
         settings and start position are kept.
+    also : sequence, optional
+        Further effects withheld in the same data set, each ``(effect, parameters)`` or
+        ``{"effect": ..., "parameters": {...}}`` (parameters as above); each effect at
+        most once, ``none`` alone. They are put on the case after ``effect``, in order
+        (wheel runouts and local defects add up).
     force : bool
         Replace a non-empty ``out`` folder.
     progress : bool
@@ -295,7 +376,8 @@ def synthesize(effect: str, parameters: dict | None = None, speeds_kmh=(40, 50, 
         factor), ``seed``, ``noise_density`` (channel -> (m/s^2)^2/Hz),
         ``radius_offset_mm``, ``runs`` (per run: speed, start position, rolling
         circumference per driving tyre) and ``details`` (effect specifics, e.g. the
-        per-tyre amplitudes and phases).
+        per-tyre amplitudes and phases); with further effects ``also``, a list of
+        ``{"effect", "parameters", "details"}`` as for the first.
 
     Raises
     ------
@@ -309,7 +391,8 @@ def synthesize(effect: str, parameters: dict | None = None, speeds_kmh=(40, 50, 
     from monorail_exu.config.vehicle import vehicle_data
     from monorail_exu.model.layout import tyre_layout
 
-    p = get_effect(effect).with_defaults(parameters)
+    effects = _effect_list(effect, parameters, also)
+    p = effects[0][1]
 
     # -- run settings -------------------------------------------------------------
     speeds = [_setting("speeds", v) for v in (list(speeds_kmh) if speeds_kmh is not None else [])]
@@ -346,9 +429,10 @@ def synthesize(effect: str, parameters: dict | None = None, speeds_kmh=(40, 50, 
     for v in speeds:
         if not lo <= v <= hi:
             raise CaseError(f"--speeds: {v:g} km/h is outside the vehicle's range {lo:g}-{hi:g} km/h")
-    if effect == "parameter_mismatch":
+    mismatched = [q["parameter"] for name, q in effects if name == "parameter_mismatch"]
+    for key in mismatched:
         raw, _ = vehicle_data(base.model.vehicle, base.folder, "base case")
-        mismatch.check_vehicle_key(p["parameter"], raw)
+        mismatch.check_vehicle_key(key, raw)
     driving = [t.name for t in tyre_layout(base.vehicle) if t.kind == "driving"]
 
     # -- unkindness ---------------------------------------------------------------
@@ -358,8 +442,7 @@ def synthesize(effect: str, parameters: dict | None = None, speeds_kmh=(40, 50, 
     track_scale = drawn_scale if track_scale is None else track_scale
     rng = _rng(seed, _STREAM_SCATTER)
     drawn = {k: float(1.0 + rng.uniform(-scatter, scatter)) for k in SCATTER_KEYS}
-    factors = {k: f for k, f in drawn.items() if scatter > 0 and not (effect == "parameter_mismatch"
-                                                                        and k == p["parameter"])}
+    factors = {k: f for k, f in drawn.items() if scatter > 0 and k not in mismatched}
 
     data = copy.deepcopy(data)
     data["name"] = "synthetic_field_test"
@@ -379,31 +462,18 @@ def synthesize(effect: str, parameters: dict | None = None, speeds_kmh=(40, 50, 
         data["scale"] = scale
     case = Case.from_dict(data, "synth", folder)
 
-    details: dict[str, Any] = {}
-    worn_tyres = driving
-    if effect in ("wheel_oor", "wheel_polygon"):
-        runouts, details = wheel.layout(effect, p, driving, seed)
-        changes = wheel.changes(case, runouts)
-        worn_tyres = [e["tyres"] for e in runouts]
-    elif effect == "beam_span":
-        changes = beam_span.changes(case, p["span_m"], p["amplitude_mm"])
-    elif effect == "carbody_flexible_mode":
-        changes = flexible_mode.changes(case, p["frequency_hz"], p["damping_ratio"], p.get("modal_mass_kg"))
-    elif effect == "parameter_mismatch":
-        changes = mismatch.changes(case, p["parameter"], p["factor"])
-    elif effect == "local_defect":
-        x0 = base.track.start_position_m
-        spans = [(v, x0 + v / 3.6 * base.run.run_in_s, x0 + v / 3.6 * (base.run.run_in_s + duration_s))
-                 for v in speeds]
-        inside = [v for v, a, b in spans if a <= p["position_m"] <= b]
-        if not inside:
-            ranges = ", ".join(f"{v:g} km/h: {a:.1f}-{b:.1f} m" for v, a, b in spans)
-            raise CaseError(f"--effect local_defect: --position-m {p['position_m']:g} m is outside the recorded "
-                            f"track of every run ({ranges})")
-        changes = local_defect.changes(case, p["position_m"], p["depth_mm"], p["length_m"])
-        details = {"runs_with_defect": [f"run_{v:g}kmh.csv" for v in inside]}
-    else:
-        changes = {}
+    changes: dict = {}
+    all_details: list[dict[str, Any]] = []
+    wheel_tyres: list[str] = []
+    for k, (name, q) in enumerate(effects):
+        # each effect on the case with the ones before it (runouts and defects add up)
+        own, details, tyres = _effect_changes(name, q, case.with_overrides(changes) if k else case, base, speeds,
+                                              duration_s, driving, seed)
+        changes.update(own)
+        all_details.append(details)
+        wheel_tyres += [t for t in tyres or () if t not in wheel_tyres]
+    details = all_details[0]
+    worn_tyres = wheel_tyres or driving
     if worn_mm > 0:
         changes.update(wheel.changes(case, [], {n: -worn_mm for n in worn_tyres}))
     case = case.with_overrides(changes)
@@ -446,13 +516,7 @@ def synthesize(effect: str, parameters: dict | None = None, speeds_kmh=(40, 50, 
         bar.close()
 
     # -- truth --------------------------------------------------------------------------
-    if effect in ("wheel_oor", "wheel_polygon"):
-        truth_params = wheel.truth(case, p, details, driving)
-    elif effect == "carbody_flexible_mode":
-        truth_params = {"frequency_hz": p["frequency_hz"], "damping_ratio": p["damping_ratio"],
-                        "modal_mass_kg": flexible_mode.modal_mass_of(case)}
-    else:
-        truth_params = {k: v for k, v in p.items()}
+    truth_params = _truth_parameters(effect, p, case, details, driving)
     truth = {
         "format": TRUTH_FORMAT,
         "effect": effect,
@@ -466,6 +530,9 @@ def synthesize(effect: str, parameters: dict | None = None, speeds_kmh=(40, 50, 
         "runs": runs_truth,
         "details": details,
     }
+    if len(effects) > 1:
+        truth["also"] = [{"effect": name, "parameters": _truth_parameters(name, q, case, d, driving), "details": d}
+                         for (name, q), d in zip(effects[1:], all_details[1:])]
 
     folder_out = None
     if out is not None:

@@ -127,6 +127,17 @@ def test_the_hold_out_gap_is_at_least_halved(store, name):
     assert d.to_dict()["shrinkage"]["ratio"] <= 0.5
 
 
+@pytest.mark.parametrize("name", EFFECT_DATASETS + ["none"])
+def test_a_single_effect_gives_no_further_effect(store, name):
+    """verdict.also (two effects at once) stays empty on data with one effect: absent from
+    the JSON, and the fitted model is the verdict's."""
+    d = store.diagnosis(name)
+    print(f"{name}: verdict gap {d.verdict.gap_after:.3f} dB, also {[(a.effect, a.gap_after) for a in d.also]}")
+    assert d.also == []
+    assert "also" not in d.to_dict()["verdict"]
+    assert d.fitted is d.verdict.fit and d.after == d.verdict.gap_after
+
+
 def test_no_effect_gives_none(store):
     d = store.diagnosis("none")
     s = d.to_dict()["shrinkage"]
