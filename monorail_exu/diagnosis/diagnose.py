@@ -197,6 +197,8 @@ class Diagnosis:
         }
         details = {h.effect: extra for h in self.hypotheses
                    if (extra := extra_parameters(h.effect, h.fit.parameters))}
+        if self.also:
+            details["also"] = [{a.effect: extra_parameters(a.effect, a.fit.parameters)} for a in self.also]
         if details:
             out["details"] = details
         if self.confirmation is not None:

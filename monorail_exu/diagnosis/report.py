@@ -519,7 +519,8 @@ def write_report(diagnosis, folder: Path) -> Path:
         lines.append(f"Attempted and failed: {conf.get('error')}.")
     else:
         method = conf["method"]
-        lines.append(method[:1].upper() + method[1:] + f" ({conf['simulations']} simulation(s)).")
+        lines.append(method[:1].upper() + method[1:] + f" ({conf['simulations']} simulation(s))."
+                     + (" It checks the verdict's effect alone." if diagnosis.also else ""))
         if "gap_after_time_domain" in conf:
             lines.append(f"Hold-out gap with the linear deterministic part {conf['gap_after_linear']:.3f} dB, "
                          f"with the simulated one {conf['gap_after_time_domain']:.3f} dB.")
