@@ -84,6 +84,7 @@ def test_the_json_reports_also_and_the_combined_model(two, tmp_path):
     assert set(v["also"][0]["parameters"]) == ({"span_m"} if d.also[0].effect == "beam_span"
                                                else {"eccentricity_mm", "bogie"})
     assert j["shrinkage"]["after"] == pytest.approx(d.also[-1].gap_after, abs=1e-4)
+    assert [list(x) for x in j["details"]["also"]] == [[d.also[0].effect]]
     verdict = next(h for h in j["hypotheses"] if h["effect"] == v["effect"])
     assert verdict["gap_after"] > j["shrinkage"]["after"]       # the verdict alone explains less
     # shrinkage.after is the gap of the model with both, as the written spectra give it
