@@ -44,9 +44,10 @@ def add_synth_parser(subparsers) -> argparse.ArgumentParser:
     """Add the ``synth`` sub-command to the ``monorail-exu`` parser's subparsers."""
     s = subparsers.add_parser(
         "synth", help="make a synthetic field test (measured data set) with known effects",
-        description="Simulate the baseline car with one known effect plus realistic nuisances (own track "
-                    "seed and scale, parameter scatter, sensor noise) and write a monorail-measurement/1 "
-                    "data set. The truth is written only with --truth, outside the data set.")
+        description="Simulate the baseline car with one known effect (or two: give --effect twice) plus "
+                    "realistic nuisances (own track seed and scale, parameter scatter, sensor noise) and write "
+                    "a monorail-measurement/1 data set. The truth is written only with --truth, outside the "
+                    "data set.")
     s.add_argument("--effect", required=True, action="append", metavar="EFFECT[:KEY=X,...]",
                    help=f"one of: {', '.join(CATALOGUE)}; give it twice to withhold two effects in one data set "
                         "(parameters inline after a colon, or with the flags below)")

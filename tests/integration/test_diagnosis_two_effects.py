@@ -12,6 +12,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+import yaml
 
 from monorail_exu.diagnosis import diagnose, write_diagnosis
 from monorail_exu.diagnosis.effects import beam_span
@@ -125,6 +126,20 @@ def test_synth_refuses_bad_combinations_with_one_line(tmp_path, capsys):
     assert main(["synth", "--effect", "beam_span:span_m=x", "--out", str(out)]) == 2
     assert "span_m" in capsys.readouterr().err
     assert not out.exists()
+
+
+def test_synth_command_line_withholds_two_effects(tmp_path, capsys):
+    from monorail_exu.cli.main import main
+
+    out, truth = tmp_path / "set", tmp_path / "truth.yaml"
+    assert main(["synth", "--effect", "wheel_oor", "--effect", "beam_span:span_m=30,amplitude-mm=2.5",
+                 "--eccentricity-mm", "2", "--bogie", "front", "--speeds", "60", "--duration-s", "10", "--quiet",
+                 "--out", str(out), "--truth", str(truth)]) == 0
+    t = yaml.safe_load(truth.read_text())
+    assert t["effect"] == "wheel_oor" and t["parameters"]["bogie"] == "front"
+    assert t["parameters"]["eccentricity_mm"] == pytest.approx(2.0)
+    assert t["also"] == [{"effect": "beam_span", "parameters": {"span_m": 30.0, "amplitude_mm": 2.5}, "details": {}}]
+    assert read_measurement(out).runs[0].speed_kmh == 60.0
 
 
 # --------------------------------------------------------------------------------------
