@@ -210,7 +210,7 @@ def _deterministic_lines(case: Case, system: LinearSystem) -> list[_Line]:
     merged: list[_Line] = []
     for line in sorted(raw, key=lambda x: x.frequency_hz):
         if (merged and merged[-1].radius == line.radius
-                and np.isclose(merged[-1].frequency_hz, line.frequency_hz, rtol=1e-9, atol=0.0)):
+                and abs(merged[-1].frequency_hz - line.frequency_hz) <= 1e-9 * abs(line.frequency_hz)):
             merged[-1].weights = merged[-1].weights + line.weights
         else:
             merged.append(line)
@@ -345,10 +345,12 @@ def _random_line_ms(grid: _Grid, psd: np.ndarray, k: np.ndarray) -> np.ndarray:
     if grid.f.size == 0:
         return np.zeros((n_ch, k.size))
     size = grid.m * grid.n_seg
-    two_sided = np.zeros((n_ch, size))
     half = 0.5 * psd * grid.weight[None, :]
-    np.add.at(two_sided, (slice(None), grid.index % size), half)
-    np.add.at(two_sided, (slice(None), (-grid.index) % size), half)
+    # every piece at +f_l and at -f_l (mod size), summed per grid point (pieces of cut cells share one)
+    cols = np.concatenate((grid.index % size, (-grid.index) % size))
+    flat = (np.arange(n_ch)[:, None] * size + cols[None, :]).ravel()
+    two_sided = np.bincount(flat, weights=np.concatenate((half, half), axis=1).ravel(),
+                            minlength=n_ch * size).reshape(n_ch, size)
     conv = np.fft.irfft(np.fft.rfft(two_sided, axis=1) * _fejer_spectrum(grid.m, grid.n_seg)[None, :], n=size, axis=1)
     return 4.0 * np.maximum(conv[:, k * grid.m], 0.0)
 

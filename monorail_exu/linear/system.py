@@ -168,7 +168,7 @@ class LinearSystem:
 
     def harmonics(self) -> list[Harmonic]:
         """The case's wheel out-of-round per driving tyre (``Harmonic.tyre`` indexes ``driving``)."""
-        return case_harmonics(self.case)
+        return case_harmonics(self.case, self._tyres.tyres)
 
     def driving_names(self) -> list[str]:
         """Names of the driving tyres, in spin order."""

@@ -73,9 +73,12 @@ class Model:
         m/s.
     tyres : RollingTyreSet
     sensors : dict
-        Sensor name (``carbody_front``...) -> Exudyn sensor index (acceleration).
+        Sensor name (``carbody_front``...) -> Exudyn sensor index (acceleration); empty
+        for a model built ``linear_only``.
     spring_sensors : dict
-        Air spring name -> sensor index of its relative displacement.
+        Air spring name -> sensor index of its relative displacement (empty ``linear_only``).
+    pre_step : callable or None
+        The pre-step function set on ``mbs``; None for a model built ``linear_only``.
     """
 
     system_container: object
@@ -132,7 +135,7 @@ def _spring(mbs, body0, pos0, body1, pos1, point, stiffness, damping, offset=(0.
 
 def build_model(vehicle: Vehicle, speed_kmh: float, inputs: TyreInputs, harmonics: list[Harmonic] = (),
                 radius_deviation: bool = False, ramp_s: float = 0.0, record_forces: bool = True,
-                tyre_specs=None) -> Model:
+                tyre_specs=None, linear_only: bool = False) -> Model:
     """Build and assemble the vehicle at one speed, in static equilibrium.
 
     Parameters
@@ -150,6 +153,11 @@ def build_model(vehicle: Vehicle, speed_kmh: float, inputs: TyreInputs, harmonic
     tyre_specs : list of TyreSpec, optional
         The tyres (default :func:`~monorail_exu.model.layout.tyre_layout`); pass them to give
         single tyres another radius (a worn tyre).
+    linear_only : bool
+        Build only what the linearization reads (:mod:`monorail_exu.model.linearize`): the
+        same bodies, connectors and tyre element, but no sensors and no pre-step, so the
+        model cannot be integrated in time (:func:`~monorail_exu.model.solver.solve`
+        refuses it). Its system matrices equal those of the full model.
     """
     speed = speed_kmh / 3.6
     SC = exu.SystemContainer()
@@ -160,43 +168,46 @@ def build_model(vehicle: Vehicle, speed_kmh: float, inputs: TyreInputs, harmonic
     bogies = [_rigid_body(mbs, vehicle.bogie.mass, vehicle.bogie.inertia, p, vehicle.gravity) for p in b_pos]
     bogie_nodes = [n for n, _ in bogies]
     bogie_bodies = [o for _, o in bogies]
-    spring_sensors = _add_air_springs(mbs, vehicle, oC, bogie_bodies)
+    spring_sensors = _add_air_springs(mbs, vehicle, oC, bogie_bodies, sensors=not linear_only)
     _add_traction_links(mbs, vehicle, oC, bogie_bodies)
     _add_mean_position_restraint(mbs, vehicle, oC)
     specs = tyre_specs if tyre_specs is not None else tyre_layout(vehicle)
     tyres = RollingTyreSet(specs, n_bogies=len(b_pos), cog=b_pos, speed=speed)
     oT, nS, K_lin, C_lin = _add_tyres(mbs, vehicle, tyres, bogie_nodes)
-    bending = _add_bending_mode(mbs, vehicle, nC, bogie_nodes) if cb.bending.enabled else None
+    bending = _add_bending_mode(mbs, vehicle, nC, bogie_nodes, not linear_only) if cb.bending.enabled else None
     reservoir = (add_reservoir_branches(mbs, vehicle, nC, bogie_nodes, bending)
                  if vehicle.air_spring.model == "reservoir" else None)
-    sensors = _add_sensors(mbs, vehicle, oC, bogie_bodies)
+    sensors = {} if linear_only else _add_sensors(mbs, vehicle, oC, bogie_bodies)
 
     mbs.Assemble()
     ltg = np.array(mbs.systemData.GetObjectLTGODE2(oT), dtype=int)
     model = Model(SC, mbs, vehicle, speed, tyres, oT, ltg, K_lin, C_lin, inputs, sensors, spring_sensors,
                   {"carbody": nC, "bogies": bogie_nodes, "spin": nS}, bending, list(harmonics),
                   radius_deviation, ramp_s, reservoir=reservoir)
-    model.pre_step = _make_pre_step(model, record_forces)
-    mbs.SetPreStepUserFunction(model.pre_step)
+    if not linear_only:
+        model.pre_step = _make_pre_step(model, record_forces)
+        mbs.SetPreStepUserFunction(model.pre_step)
     return model
 
 
-def _add_air_springs(mbs, vehicle: Vehicle, carbody, bogie_bodies) -> dict:
-    """Air springs, preloaded to carry the car body; returns their deflection sensors."""
+def _add_air_springs(mbs, vehicle: Vehicle, carbody, bogie_bodies, sensors: bool = True) -> dict:
+    """Air springs, preloaded to carry the car body; returns their deflection sensors (none
+    without ``sensors``)."""
     a = vehicle.air_spring
     c_pos, b_pos = carbody_cog(vehicle), bogie_cogs(vehicle)
     spring_load = vehicle.car_body.mass * vehicle.gravity / (vehicle.bogie.count * a.per_bogie)
-    sensors = {}
+    out = {}
     for b, point in air_spring_points(vehicle):
         obj = _spring(mbs, bogie_bodies[b], b_pos[b], carbody, c_pos, point,
                       (a.longitudinal_stiffness, a.lateral_stiffness, a.vertical_stiffness),
                       (a.longitudinal_damping, a.lateral_damping, a.vertical_damping),
                       offset=(0.0, 0.0, spring_load / a.vertical_stiffness))
-        side = "left" if point[1] > 0 else "right"
-        sensors[f"air_spring_{BOGIES[b]}_{side}"] = mbs.AddSensor(SensorObject(
-            objectNumber=obj, outputVariableType=exu.OutputVariableType.Displacement,
-            storeInternal=True, writeToFile=False))
-    return sensors
+        if sensors:
+            side = "left" if point[1] > 0 else "right"
+            out[f"air_spring_{BOGIES[b]}_{side}"] = mbs.AddSensor(SensorObject(
+                objectNumber=obj, outputVariableType=exu.OutputVariableType.Displacement,
+                storeInternal=True, writeToFile=False))
+    return out
 
 
 def _add_traction_links(mbs, vehicle: Vehicle, carbody, bogie_bodies) -> None:
@@ -259,7 +270,7 @@ def _add_sensors(mbs, vehicle: Vehicle, carbody, bogie_bodies) -> dict:
     return sensors
 
 
-def _add_bending_mode(mbs, vehicle: Vehicle, carbody_node, bogie_nodes) -> dict:
+def _add_bending_mode(mbs, vehicle: Vehicle, carbody_node, bogie_nodes, sensor: bool = True) -> dict:
     """The car body's first vertical bending mode as one modal coordinate.
 
     The air springs act on the flexible car body at phi(x_i): their vertical stiffness
@@ -293,11 +304,11 @@ def _add_bending_mode(mbs, vehicle: Vehicle, carbody_node, bogie_nodes) -> dict:
             mat[-1, :-1] -= coef * phi * row[:-1]
     mbs.AddObject(ObjectGenericODE2(nodeNumbers=[carbody_node, *bogie_nodes, node], massMatrix=M,
                                     stiffnessMatrix=K, dampingMatrix=C, forceVector=[0.0] * n))
-    sensor = mbs.AddSensor(SensorNode(nodeNumber=node, outputVariableType=exu.OutputVariableType.Coordinates_tt,
-                                      storeInternal=True, writeToFile=False))
+    index = (mbs.AddSensor(SensorNode(nodeNumber=node, outputVariableType=exu.OutputVariableType.Coordinates_tt,
+                                      storeInternal=True, writeToFile=False)) if sensor else None)
     shape = {name: float(mode_shape(pos[0], cb.length)) for name, pos in vehicle.sensors.items()
              if name.startswith("carbody")}
-    return {"node": node, "sensor": sensor, "shape": shape, "modal_mass": m}
+    return {"node": node, "sensor": index, "shape": shape, "modal_mass": m}
 
 
 def _make_pre_step(model: Model, record: bool):

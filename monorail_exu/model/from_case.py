@@ -93,7 +93,8 @@ def model_for_case(case: Case, speed_kmh: float, duration_s: float | None = None
         profile, wheel out-of-round by either method, shaker, beam span and local
         defects, all faded in over :func:`ramp_duration`) is tabulated on
         ``round(duration_s / solver.step_s) + 1`` steps and the tyre forces are recorded.
-        None (default): no excitation and no force recording, the model to linearize.
+        None (default): the model to linearize, built ``linear_only`` (no excitation, no
+        sensors, no pre-step; see :func:`~monorail_exu.model.builder.build_model`).
 
     Returns
     -------
@@ -105,7 +106,7 @@ def model_for_case(case: Case, speed_kmh: float, duration_s: float | None = None
     if duration_s is None:
         time = np.arange(STATIC_STEPS + 1) * step
         inputs = tabulate_inputs(tyres, speed, time, step)
-        return build_model(case.vehicle, speed_kmh, inputs, record_forces=False, tyre_specs=tyres)
+        return build_model(case.vehicle, speed_kmh, inputs, tyre_specs=tyres, linear_only=True)
     time = np.arange(int(round(duration_s / step)) + 1) * step
     harmonics = case_harmonics(case, tyres)
     method1 = case.wheels.method == "equivalent_irregularity"

@@ -119,7 +119,12 @@ def solve(model: Model, settings: SolverSettings, end_time: float, record_start_
     SolverError
         If Newton does not converge; the message gives the time reached, where it
         lies in the run, and what to try.
+    ValueError
+        A model built ``linear_only`` (it has no pre-step and no sensors).
     """
+    if model.pre_step is None:
+        raise ValueError("this model was built linear_only (for the linearization): it has no tyre pre-step "
+                         "and no sensors; build it with model_for_case(case, speed_kmh, duration_s) to solve it")
     ss = simulation_settings(settings, end_time)
     if model.tyres.n_lag:   # massless lag states: M is singular; the start is static equilibrium
         ss.timeIntegration.generalizedAlpha.computeInitialAccelerations = False
