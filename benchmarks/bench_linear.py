@@ -17,7 +17,9 @@ move by a factor of several between machines: quote the ratios.
 0.1.0 code: ``git archive 3feaccd | tar -x -C /tmp/v010``) on its own copy of the case file
 (the same path under DIR: an older toolkit may not know a newer key), ``--rounds`` times,
 each round one process per copy after a warm-up call there, this copy and the baseline
-alternating; prints the speed-up (min and median per call) and the largest relative difference of any metric above 1e-9.
+alternating; prints the speed-up (min and median per call, and per round the ratio of the two
+processes' medians with its median over the rounds: the figure least moved by other load on a
+shared machine) and the largest relative difference of any metric above 1e-9.
 """
 from __future__ import annotations
 
@@ -104,16 +106,18 @@ def largest_relative_difference(ours: dict, theirs: dict, floor: float = 1e-9) -
 
 def compare_with(baseline: Path, case: str, speed: float, repeat: int, rounds: int) -> dict:
     """Linear-path cost of this copy against a baseline copy, alternating processes."""
-    ours, theirs = [], []
+    ours, theirs, per_round = [], [], []
     for _ in range(rounds):
         a = time_copy(ROOT, case, speed, repeat)
         b = time_copy(baseline, case, speed, repeat)
         ours += a["times"]
         theirs += b["times"]
+        per_round.append(statistics.median(b["times"]) / statistics.median(a["times"]))
     ours, theirs = (min(ours), statistics.median(ours)), (min(theirs), statistics.median(theirs))
     difference, key = largest_relative_difference(a["metrics"], b["metrics"])
     return {"ours_ms": [1e3 * ours[0], 1e3 * ours[1]], "baseline_ms": [1e3 * theirs[0], 1e3 * theirs[1]],
             "speed_up_min": theirs[0] / ours[0], "speed_up_median": theirs[1] / ours[1],
+            "speed_up_per_round": per_round, "speed_up_median_of_rounds": statistics.median(per_round),
             "largest_metric_difference": difference, "metric": key}
 
 
@@ -169,6 +173,8 @@ def main(argv=None) -> None:
         print(f"  linear_run_metrics  {c['ours_ms'][0]:7.2f} ms here, {c['baseline_ms'][0]:.2f} ms there (min); "
               f"medians {c['ours_ms'][1]:.2f}, {c['baseline_ms'][1]:.2f}")
         print(f"  speed-up            {c['speed_up_min']:7.2f} x min, {c['speed_up_median']:.2f} x medians")
+        print(f"  per round (median / median): {', '.join(f'{r:.2f}' for r in c['speed_up_per_round'])}; "
+              f"median {c['speed_up_median_of_rounds']:.2f} x (target >= 2)")
         print(f"  results             largest relative metric difference {c['largest_metric_difference']:.1e} "
               f"({c['metric'] or 'none'})")
         result["baseline"] = c

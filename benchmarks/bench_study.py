@@ -15,6 +15,20 @@ Nothing is cached between the runs (each gets an empty folder)::
     python benchmarks/bench_study.py
     python benchmarks/bench_study.py --workers 4 --skip-linear
 
+``--baseline DIR`` instead compares this copy with another copy of the toolkit (the 0.1.0
+code: ``git archive 3feaccd | tar -x -C /tmp/v010``) end to end on a cut-down Fig. 14
+study in the time domain: the same kind of variants (car-body mass, bogie mass,
+air-spring vertical stiffness, each scaled alone by ``--factors``) at ``--speeds`` with a
+``--duration`` s record after ``--run-in`` s, written once per copy with that copy's own
+case file as its base. Each copy runs it through its own command line (``monorail-exu
+study FILE --workers 2 --quiet --out DIR`` in a fresh process, imports, pool start-up and
+plots included), ``--rounds`` times, the two copies alternating; prints the wall times, the
+ratio per round (baseline / this copy) and their median, and the largest relative
+difference of any ``.rms`` metric between the two study tables. ``--json`` writes
+``{"ours_s", "baseline_s", "ratio", "ratios", "largest_rms_difference", "tasks", "uptime"}``::
+
+    python benchmarks/bench_study.py --baseline /tmp/v010 --rounds 2 --json study_vs_010.json
+
 Note: on a shared machine the parallel figures depend on what else runs; compare the
 per-task solver times of the parallel and the serial runs (printed) to see whether the
 cores were really free. "busy workers" (sum of task times / wall time) is the speed-up
@@ -24,9 +38,13 @@ of the pool itself (start-up, scheduling, writing the task files and plots).
 from __future__ import annotations
 
 import argparse
+import csv
 import dataclasses
 import importlib.util
+import json
+import os
 import statistics
+import subprocess
 import sys
 import tempfile
 import time
@@ -66,6 +84,98 @@ def busy_workers(result, wall):
     return total / wall
 
 
+#: The command line of a copy of the toolkit (0.1.0: ``monorail_exu.cli``; now ``monorail_exu.cli.main``).
+RUN_CLI = """
+import sys
+try:
+    from monorail_exu.cli.main import main
+except ImportError:
+    from monorail_exu.cli import main
+sys.exit(main(sys.argv[1:]))
+"""
+
+#: Base case of the cut-down study, the same path in either copy.
+BASE_CASE = Path("cases") / "chongqing_oor.yaml"
+
+
+def cut_down_study(base: Path, factors, speeds, duration_s: float, run_in_s: float) -> str:
+    """A Fig. 14 study file with fewer factors and speeds and a shorter record (the keys of
+    ``cases/studies/fig14_scaling.yaml``; ``base`` absolute)."""
+    values = "[" + ", ".join(f"{f:g}" for f in factors) + "]"
+    return (f"format: monorail-study/1\nname: fig14_cut_down\nbase: {base}\nmode: time\n"
+            f"changes: {{run.duration_s: {duration_s:g}, run.run_in_s: {run_in_s:g}}}\n"
+            f"speeds_kmh: [{', '.join(f'{v:g}' for v in speeds)}]\n"
+            f"one_at_a_time:\n  scale.car_body.mass: {values}\n  scale.bogie.mass: {values}\n"
+            f"  scale.air_spring.vertical_stiffness: {values}\n")
+
+
+def run_copy(folder: Path, study_text: str, workers: int) -> tuple[float, list[dict]]:
+    """Wall time (s) of one copy's ``monorail-exu study`` in a fresh process, and its table rows."""
+    with tempfile.TemporaryDirectory(prefix="bench_study_copy_") as tmp:
+        study_file = Path(tmp) / "fig14_cut_down.yaml"
+        study_file.write_text(study_text)
+        out = Path(tmp) / "out"
+        env = {**os.environ, "PYTHONPATH": str(folder), "MPLBACKEND": "Agg"}
+        start = time.perf_counter()
+        subprocess.run([sys.executable, "-c", RUN_CLI, "study", str(study_file), "--workers", str(workers),
+                        "--out", str(out), "--quiet"], cwd=folder, env=env, check=True)
+        wall = time.perf_counter() - start
+        with open(out / "study.csv", newline="") as fh:
+            rows = list(csv.DictReader(fh))
+    return wall, rows
+
+
+def largest_rms_difference(ours: list[dict], theirs: list[dict]) -> tuple[float, str]:
+    """Largest |ours - theirs| / |theirs| of the ``.rms`` columns both tables have, per task."""
+    by_task = {(r["variant"], r["speed_kmh"]): r for r in theirs}
+    worst, where = 0.0, ""
+    for row in ours:
+        other = by_task[(row["variant"], row["speed_kmh"])]
+        for key, value in row.items():
+            if key.endswith(".rms") and other.get(key) not in (None, "") and value not in (None, ""):
+                b = float(other[key])
+                r = abs(float(value) - b) / abs(b)
+                if r > worst:
+                    worst, where = r, f"{row['variant']} at {row['speed_kmh']} km/h, {key}"
+    return worst, where
+
+
+def compare_with(baseline: Path, args) -> dict:
+    """The cut-down study on this copy and on ``baseline``, alternating, ``args.rounds`` times."""
+    ours_s, theirs_s, ratios = [], [], []
+    for k in range(args.rounds):
+        load = os.getloadavg()
+        ours, ours_rows = run_copy(ROOT, cut_down_study(ROOT / BASE_CASE, args.factors, args.speeds,
+                                                        args.duration, args.run_in), args.workers)
+        theirs, theirs_rows = run_copy(baseline, cut_down_study(baseline / BASE_CASE, args.factors, args.speeds,
+                                                                args.duration, args.run_in), args.workers)
+        ours_s.append(ours)
+        theirs_s.append(theirs)
+        ratios.append(theirs / ours)
+        print(f"round {k + 1}: this copy {ours:6.1f} s, {baseline} {theirs:6.1f} s -> {theirs / ours:.2f} x "
+              f"(load average before the round {load[0]:.2f}, {load[1]:.2f}, {load[2]:.2f})", flush=True)
+    difference, where = largest_rms_difference(ours_rows, theirs_rows)
+    uptime = subprocess.run(["uptime"], capture_output=True, text=True).stdout.strip()
+    return {"ours_s": ours_s, "baseline_s": theirs_s, "ratios": ratios, "ratio": statistics.median(ratios),
+            "largest_rms_difference": difference, "where": where, "tasks": len(ours_rows), "uptime": uptime}
+
+
+def main_baseline(args) -> int:
+    n_tasks = 3 * len(args.factors) * len(args.speeds)
+    print(f"cut-down Fig. 14 study, time domain: 3 keys x {len(args.factors)} factors x {len(args.speeds)} speeds "
+          f"= {n_tasks} tasks, {args.duration:g} s record after {args.run_in:g} s run-in, "
+          f"{args.workers} workers; this copy against {args.baseline}, {args.rounds} rounds alternating", flush=True)
+    c = compare_with(args.baseline.resolve(), args)
+    print(f"ratio (baseline / this copy): {', '.join(f'{r:.2f}' for r in c['ratios'])}; "
+          f"median {c['ratio']:.2f} x (target >= 2)")
+    print(f"results: largest relative .rms difference {c['largest_rms_difference']:.1e} ({c['where'] or 'none'}) "
+          f"over {c['tasks']} tasks")
+    print(f"uptime at the end: {c['uptime']}")
+    if args.json is not None:
+        args.json.write_text(json.dumps(c, indent=2) + "\n")
+    return 0 if c["ratio"] >= 2.0 else 1
+
+
 def main(argv=None) -> int:
     p = argparse.ArgumentParser(description="benchmark of cases/studies/fig14_scaling.yaml")
     p.add_argument("--workers", type=int, default=2, help="cores of the parallel runs (default 2)")
@@ -74,7 +184,18 @@ def main(argv=None) -> int:
     p.add_argument("--skip-time", action="store_true", help="no full time-domain run")
     p.add_argument("--skip-linear", action="store_true")
     p.add_argument("--progress", action="store_true", help="show progress bars")
+    p.add_argument("--baseline", type=Path, help="another copy of the toolkit: compare a cut-down study end to end")
+    p.add_argument("--rounds", type=int, default=2, help="alternating runs per copy with --baseline")
+    p.add_argument("--factors", type=float, nargs="+", default=[0.4, 0.8, 1.2, 1.6],
+                   help="scale factors of the cut-down study (--baseline)")
+    p.add_argument("--speeds", type=float, nargs="+", default=[40.0, 60.0], help="km/h (--baseline)")
+    p.add_argument("--duration", type=float, default=20.0,
+                   help="record of the cut-down study, s (--baseline; Fig. 14: the case's 30 s)")
+    p.add_argument("--run-in", type=float, default=6.0, help="run-in of the cut-down study, s (--baseline)")
+    p.add_argument("--json", type=Path, help="with --baseline: write the times and ratios here")
     args = p.parse_args(argv)
+    if args.baseline is not None:
+        return main_baseline(args)
 
     study = load_study(STUDY)
     n_unique = len({t.key for t in study.tasks()})
