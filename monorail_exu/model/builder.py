@@ -168,7 +168,7 @@ def build_model(vehicle: Vehicle, speed_kmh: float, inputs: TyreInputs, harmonic
     bogies = [_rigid_body(mbs, vehicle.bogie.mass, vehicle.bogie.inertia, p, vehicle.gravity) for p in b_pos]
     bogie_nodes = [n for n, _ in bogies]
     bogie_bodies = [o for _, o in bogies]
-    spring_sensors = _add_air_springs(mbs, vehicle, oC, bogie_bodies, sensors=not linear_only)
+    spring_sensors = _add_air_springs(mbs, vehicle, oC, bogie_bodies, with_sensors=not linear_only)
     _add_traction_links(mbs, vehicle, oC, bogie_bodies)
     _add_mean_position_restraint(mbs, vehicle, oC)
     specs = tyre_specs if tyre_specs is not None else tyre_layout(vehicle)
@@ -190,24 +190,23 @@ def build_model(vehicle: Vehicle, speed_kmh: float, inputs: TyreInputs, harmonic
     return model
 
 
-def _add_air_springs(mbs, vehicle: Vehicle, carbody, bogie_bodies, sensors: bool = True) -> dict:
-    """Air springs, preloaded to carry the car body; returns their deflection sensors (none
-    without ``sensors``)."""
+def _add_air_springs(mbs, vehicle: Vehicle, carbody, bogie_bodies, with_sensors: bool = True) -> dict:
+    """Air springs, preloaded to carry the car body; returns their deflection sensors."""
     a = vehicle.air_spring
     c_pos, b_pos = carbody_cog(vehicle), bogie_cogs(vehicle)
     spring_load = vehicle.car_body.mass * vehicle.gravity / (vehicle.bogie.count * a.per_bogie)
-    out = {}
+    sensors = {}
     for b, point in air_spring_points(vehicle):
         obj = _spring(mbs, bogie_bodies[b], b_pos[b], carbody, c_pos, point,
                       (a.longitudinal_stiffness, a.lateral_stiffness, a.vertical_stiffness),
                       (a.longitudinal_damping, a.lateral_damping, a.vertical_damping),
                       offset=(0.0, 0.0, spring_load / a.vertical_stiffness))
-        if sensors:
-            side = "left" if point[1] > 0 else "right"
-            out[f"air_spring_{BOGIES[b]}_{side}"] = mbs.AddSensor(SensorObject(
+        side = "left" if point[1] > 0 else "right"
+        if with_sensors:
+            sensors[f"air_spring_{BOGIES[b]}_{side}"] = mbs.AddSensor(SensorObject(
                 objectNumber=obj, outputVariableType=exu.OutputVariableType.Displacement,
                 storeInternal=True, writeToFile=False))
-    return out
+    return sensors
 
 
 def _add_traction_links(mbs, vehicle: Vehicle, carbody, bogie_bodies) -> None:
@@ -270,7 +269,7 @@ def _add_sensors(mbs, vehicle: Vehicle, carbody, bogie_bodies) -> dict:
     return sensors
 
 
-def _add_bending_mode(mbs, vehicle: Vehicle, carbody_node, bogie_nodes, sensor: bool = True) -> dict:
+def _add_bending_mode(mbs, vehicle: Vehicle, carbody_node, bogie_nodes, with_sensor: bool = True) -> dict:
     """The car body's first vertical bending mode as one modal coordinate.
 
     The air springs act on the flexible car body at phi(x_i): their vertical stiffness
@@ -304,11 +303,11 @@ def _add_bending_mode(mbs, vehicle: Vehicle, carbody_node, bogie_nodes, sensor: 
             mat[-1, :-1] -= coef * phi * row[:-1]
     mbs.AddObject(ObjectGenericODE2(nodeNumbers=[carbody_node, *bogie_nodes, node], massMatrix=M,
                                     stiffnessMatrix=K, dampingMatrix=C, forceVector=[0.0] * n))
-    index = (mbs.AddSensor(SensorNode(nodeNumber=node, outputVariableType=exu.OutputVariableType.Coordinates_tt,
-                                      storeInternal=True, writeToFile=False)) if sensor else None)
+    sensor = (mbs.AddSensor(SensorNode(nodeNumber=node, outputVariableType=exu.OutputVariableType.Coordinates_tt,
+                                       storeInternal=True, writeToFile=False)) if with_sensor else None)
     shape = {name: float(mode_shape(pos[0], cb.length)) for name, pos in vehicle.sensors.items()
              if name.startswith("carbody")}
-    return {"node": node, "sensor": index, "shape": shape, "modal_mass": m}
+    return {"node": node, "sensor": sensor, "shape": shape, "modal_mass": m}
 
 
 def _make_pre_step(model: Model, record: bool):
