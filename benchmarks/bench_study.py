@@ -22,10 +22,13 @@ air-spring vertical stiffness, each scaled alone by ``--factors``) at ``--speeds
 ``--duration`` s record after ``--run-in`` s, written once per copy with that copy's own
 case file as its base. Each copy runs it through its own command line (``monorail-exu
 study FILE --workers 2 --quiet --out DIR`` in a fresh process, imports, pool start-up and
-plots included), ``--rounds`` times, the two copies alternating; prints the wall times, the
-ratio per round (baseline / this copy) and their median, and the largest relative
+plots included), ``--rounds`` times, the two copies alternating (this copy first in odd
+rounds, second in even ones); prints the wall times, the ratio per round (baseline / this
+copy) and their median, the ratio of the studies' own times (the summary line: without
+process start and imports) and of the summed task times (the work alone), and the largest relative
 difference of any ``.rms`` metric between the two study tables. ``--json`` writes
-``{"ours_s", "baseline_s", "ratio", "ratios", "largest_rms_difference", "tasks", "uptime"}``::
+``{"ours_s", "baseline_s", "ratio", "ratios", "study_ratios", "task_ratios", "largest_rms_difference",
+"tasks", "uptime"}``::
 
     python benchmarks/bench_study.py --baseline /tmp/v010 --rounds 2 --json study_vs_010.json
 
@@ -43,6 +46,7 @@ import dataclasses
 import importlib.util
 import json
 import os
+import re
 import statistics
 import subprocess
 import sys
@@ -109,20 +113,28 @@ def cut_down_study(base: Path, factors, speeds, duration_s: float, run_in_s: flo
             f"  scale.air_spring.vertical_stiffness: {values}\n")
 
 
-def run_copy(folder: Path, study_text: str, workers: int) -> tuple[float, list[dict]]:
-    """Wall time (s) of one copy's ``monorail-exu study`` in a fresh process, and its table rows."""
+def run_copy(folder: Path, study_text: str, workers: int) -> tuple[float, float | None, list[dict]]:
+    """One copy's ``monorail-exu study`` in a fresh process: its wall time (s), the study's own
+    time as its summary line reports it (s; None if not found) and its table rows."""
     with tempfile.TemporaryDirectory(prefix="bench_study_copy_") as tmp:
         study_file = Path(tmp) / "fig14_cut_down.yaml"
         study_file.write_text(study_text)
         out = Path(tmp) / "out"
         env = {**os.environ, "PYTHONPATH": str(folder), "MPLBACKEND": "Agg"}
         start = time.perf_counter()
-        subprocess.run([sys.executable, "-c", RUN_CLI, "study", str(study_file), "--workers", str(workers),
-                        "--out", str(out), "--quiet"], cwd=folder, env=env, check=True)
+        done = subprocess.run([sys.executable, "-c", RUN_CLI, "study", str(study_file), "--workers", str(workers),
+                               "--out", str(out), "--quiet"], cwd=folder, env=env, check=True,
+                              capture_output=True, text=True)
         wall = time.perf_counter() - start
         with open(out / "study.csv", newline="") as fh:
             rows = list(csv.DictReader(fh))
-    return wall, rows
+    summary = re.search(r"computed.*, ([0-9.]+) s$", done.stdout, re.MULTILINE)
+    return wall, float(summary.group(1)) if summary else None, rows
+
+
+def task_seconds(rows: list[dict]) -> float:
+    """Sum of the tasks' own times (``task_wall_s``), s: the study's work without start-up and plots."""
+    return sum(float(r["task_wall_s"]) for r in rows if r.get("task_wall_s"))
 
 
 def largest_rms_difference(ours: list[dict], theirs: list[dict]) -> tuple[float, str]:
@@ -142,22 +154,31 @@ def largest_rms_difference(ours: list[dict], theirs: list[dict]) -> tuple[float,
 
 def compare_with(baseline: Path, args) -> dict:
     """The cut-down study on this copy and on ``baseline``, alternating, ``args.rounds`` times."""
-    ours_s, theirs_s, ratios = [], [], []
+    ours_s, theirs_s, ratios, study_ratios, task_ratios = [], [], [], [], []
     for k in range(args.rounds):
         load = os.getloadavg()
-        ours, ours_rows = run_copy(ROOT, cut_down_study(ROOT / BASE_CASE, args.factors, args.speeds,
-                                                        args.duration, args.run_in), args.workers)
-        theirs, theirs_rows = run_copy(baseline, cut_down_study(baseline / BASE_CASE, args.factors, args.speeds,
-                                                                args.duration, args.run_in), args.workers)
+        result = {}
+        # this copy first in odd rounds, the baseline first in even ones (drifting load cancels)
+        for folder in (ROOT, baseline) if k % 2 == 0 else (baseline, ROOT):
+            result[folder] = run_copy(folder, cut_down_study(folder / BASE_CASE, args.factors, args.speeds,
+                                                             args.duration, args.run_in), args.workers)
+        (ours, ours_study, ours_rows), (theirs, theirs_study, theirs_rows) = result[ROOT], result[baseline]
         ours_s.append(ours)
         theirs_s.append(theirs)
         ratios.append(theirs / ours)
+        inner = theirs_study / ours_study if ours_study and theirs_study else float("nan")
+        study_ratios.append(inner)
+        work = task_seconds(theirs_rows) / task_seconds(ours_rows)
+        task_ratios.append(work)
         print(f"round {k + 1}: this copy {ours:6.1f} s, {baseline} {theirs:6.1f} s -> {theirs / ours:.2f} x "
-              f"(load average before the round {load[0]:.2f}, {load[1]:.2f}, {load[2]:.2f})", flush=True)
+              f"(the studies' own times {ours_study} s, {theirs_study} s -> {inner:.2f} x; summed task times "
+              f"-> {work:.2f} x; load average before the round {load[0]:.2f}, {load[1]:.2f}, {load[2]:.2f})",
+              flush=True)
     difference, where = largest_rms_difference(ours_rows, theirs_rows)
     uptime = subprocess.run(["uptime"], capture_output=True, text=True).stdout.strip()
     return {"ours_s": ours_s, "baseline_s": theirs_s, "ratios": ratios, "ratio": statistics.median(ratios),
-            "largest_rms_difference": difference, "where": where, "tasks": len(ours_rows), "uptime": uptime}
+            "study_ratios": study_ratios, "task_ratios": task_ratios, "largest_rms_difference": difference,
+            "where": where, "tasks": len(ours_rows), "uptime": uptime}
 
 
 def main_baseline(args) -> int:
