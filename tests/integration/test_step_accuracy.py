@@ -8,7 +8,9 @@ lift off::
 
     pytest tests/integration/test_step_accuracy.py --newton-tolerance 1e-6 --oor-amplitude-mm 15
 
-A failing band names its error; the worst band of every channel is printed (``-s``).
+A failing band names its error; the worst band of every channel is printed (``-s``). At 15 mm
+the 2 ms step itself misses 1 % in about half the bands, at 1e-8 as at 1e-6 (a 0.5 ms step
+keeps them within 1.6 %): there the option compares tolerances, not the step.
 """
 import numpy as np
 import pytest
