@@ -81,9 +81,12 @@ class Model:
         constant linearization (:attr:`~monorail_exu.inputs.motion.Motion.reference_speed`).
     tyres : RollingTyreSet
     sensors : dict
-        Sensor name (``carbody_front``...) -> Exudyn sensor index (acceleration).
+        Sensor name (``carbody_front``...) -> Exudyn sensor index (acceleration); empty
+        for a model built ``linear_only``.
     spring_sensors : dict
-        Air spring name -> sensor index of its relative displacement.
+        Air spring name -> sensor index of its relative displacement (empty ``linear_only``).
+    pre_step : callable or None
+        The pre-step function set on ``mbs``; None for a model built ``linear_only``.
     """
 
     system_container: object
@@ -147,7 +150,8 @@ def _spring(mbs, body0, pos0, body1, pos1, point, stiffness, damping, offset=(0.
 
 def build_model(vehicle: Vehicle, speed_kmh: float, inputs: TyreInputs, harmonics: list[Harmonic] = (),
                 radius_deviation: bool = False, ramp_s: float = 0.0, record_forces: bool = True,
-                tyre_specs=None, motion=None, frame_table: np.ndarray | None = None) -> Model:
+                tyre_specs=None, motion=None, frame_table: np.ndarray | None = None,
+                linear_only: bool = False) -> Model:
     """Build and assemble the vehicle at one speed, in static equilibrium.
 
     Parameters
@@ -173,6 +177,11 @@ def build_model(vehicle: Vehicle, speed_kmh: float, inputs: TyreInputs, harmonic
         The moving frame's loads on the car body and bogie nodes per grid time: a curved route's
         and a speed profile's acceleration (:func:`~monorail_exu.model.frame_loads.frame_load_table`);
         None: a straight beam at constant speed, no element.
+    linear_only : bool
+        Build only what the linearization reads (:mod:`monorail_exu.model.linearize`): the
+        same bodies, connectors and tyre element, but no sensors and no pre-step, so the
+        model cannot be integrated in time (:func:`~monorail_exu.model.solver.solve`
+        refuses it). Its system matrices equal those of the full model.
     """
     if motion is not None and not motion.varying:
         motion = None
@@ -185,16 +194,16 @@ def build_model(vehicle: Vehicle, speed_kmh: float, inputs: TyreInputs, harmonic
     bogies = [_rigid_body(mbs, vehicle.bogie.mass, vehicle.bogie.inertia, p, vehicle.gravity) for p in b_pos]
     bogie_nodes = [n for n, _ in bogies]
     bogie_bodies = [o for _, o in bogies]
-    spring_sensors = _add_air_springs(mbs, vehicle, oC, bogie_bodies)
+    spring_sensors = _add_air_springs(mbs, vehicle, oC, bogie_bodies, with_sensors=not linear_only)
     _add_traction_links(mbs, vehicle, oC, bogie_bodies)
     _add_mean_position_restraint(mbs, vehicle, oC)
     specs = tyre_specs if tyre_specs is not None else tyre_layout(vehicle)
     tyres = RollingTyreSet(specs, n_bogies=len(b_pos), cog=b_pos, speed=speed)
     oT, nS, K_lin, C_lin = _add_tyres(mbs, vehicle, tyres, bogie_nodes)
-    bending = _add_bending_mode(mbs, vehicle, nC, bogie_nodes) if cb.bending.enabled else None
+    bending = _add_bending_mode(mbs, vehicle, nC, bogie_nodes, not linear_only) if cb.bending.enabled else None
     reservoir = (add_reservoir_branches(mbs, vehicle, nC, bogie_nodes, bending)
                  if vehicle.air_spring.model == "reservoir" else None)
-    sensors = _add_sensors(mbs, vehicle, oC, bogie_bodies)
+    sensors = {} if linear_only else _add_sensors(mbs, vehicle, oC, bogie_bodies)
     curve = _add_route_loads(mbs, nC, bogie_nodes) if frame_table is not None else (None, None)
 
     mbs.Assemble()
@@ -204,12 +213,13 @@ def build_model(vehicle: Vehicle, speed_kmh: float, inputs: TyreInputs, harmonic
                   radius_deviation, ramp_s, reservoir=reservoir, motion=motion)
     model.frame_object, model.carbody_roll_sensor = curve
     model.frame_table = frame_table
-    model.pre_step = _make_pre_step(model, record_forces)
-    mbs.SetPreStepUserFunction(model.pre_step)
+    if not linear_only:
+        model.pre_step = _make_pre_step(model, record_forces)
+        mbs.SetPreStepUserFunction(model.pre_step)
     return model
 
 
-def _add_air_springs(mbs, vehicle: Vehicle, carbody, bogie_bodies) -> dict:
+def _add_air_springs(mbs, vehicle: Vehicle, carbody, bogie_bodies, with_sensors: bool = True) -> dict:
     """Air springs, preloaded to carry the car body; returns their deflection sensors."""
     a = vehicle.air_spring
     c_pos, b_pos = carbody_cog(vehicle), bogie_cogs(vehicle)
@@ -221,9 +231,10 @@ def _add_air_springs(mbs, vehicle: Vehicle, carbody, bogie_bodies) -> dict:
                       (a.longitudinal_damping, a.lateral_damping, a.vertical_damping),
                       offset=(0.0, 0.0, spring_load / a.vertical_stiffness))
         side = "left" if point[1] > 0 else "right"
-        sensors[f"air_spring_{BOGIES[b]}_{side}"] = mbs.AddSensor(SensorObject(
-            objectNumber=obj, outputVariableType=exu.OutputVariableType.Displacement,
-            storeInternal=True, writeToFile=False))
+        if with_sensors:
+            sensors[f"air_spring_{BOGIES[b]}_{side}"] = mbs.AddSensor(SensorObject(
+                objectNumber=obj, outputVariableType=exu.OutputVariableType.Displacement,
+                storeInternal=True, writeToFile=False))
     return sensors
 
 
@@ -298,7 +309,7 @@ def _add_sensors(mbs, vehicle: Vehicle, carbody, bogie_bodies) -> dict:
     return sensors
 
 
-def _add_bending_mode(mbs, vehicle: Vehicle, carbody_node, bogie_nodes) -> dict:
+def _add_bending_mode(mbs, vehicle: Vehicle, carbody_node, bogie_nodes, with_sensor: bool = True) -> dict:
     """The car body's first vertical bending mode as one modal coordinate.
 
     The air springs act on the flexible car body at phi(x_i): their vertical stiffness
@@ -332,8 +343,8 @@ def _add_bending_mode(mbs, vehicle: Vehicle, carbody_node, bogie_nodes) -> dict:
             mat[-1, :-1] -= coef * phi * row[:-1]
     mbs.AddObject(ObjectGenericODE2(nodeNumbers=[carbody_node, *bogie_nodes, node], massMatrix=M,
                                     stiffnessMatrix=K, dampingMatrix=C, forceVector=[0.0] * n))
-    sensor = mbs.AddSensor(SensorNode(nodeNumber=node, outputVariableType=exu.OutputVariableType.Coordinates_tt,
-                                      storeInternal=True, writeToFile=False))
+    sensor = (mbs.AddSensor(SensorNode(nodeNumber=node, outputVariableType=exu.OutputVariableType.Coordinates_tt,
+                                       storeInternal=True, writeToFile=False)) if with_sensor else None)
     shape = {name: float(mode_shape(pos[0], cb.length)) for name, pos in vehicle.sensors.items()
              if name.startswith("carbody")}
     return {"node": node, "sensor": sensor, "shape": shape, "modal_mass": m}
