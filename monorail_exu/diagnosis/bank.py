@@ -162,7 +162,7 @@ class ModelBank:
 
         return self._track.get_or(key, make)
 
-    def driving_table(self, changes: dict | None, speed_kmh: float, delayed: bool):
+    def driving_table(self, changes: dict | None, speed_kmh: float, delayed: bool, bogie: str | None = None):
         """Transfer from an equal input under every driving tyre, tabulated.
 
         Parameters
@@ -171,6 +171,8 @@ class ModelBank:
             True: a track feature, tyre i meets it a_i / v before the car centre
             (beam span, local defect); False: the same input at the same time under
             every tyre.
+        bogie : str, optional
+            ``front`` or ``rear``: the input under that bogie's driving tyres only.
 
         Returns
         -------
@@ -178,13 +180,13 @@ class ModelBank:
         H : ndarray of complex, shape (n_f, n_channels)
             (m/s^2)/m.
         """
-        key = (variant_key(changes), round(float(speed_kmh), 6), delayed)
+        key = (variant_key(changes), round(float(speed_kmh), 6), delayed) + ((bogie,) if bogie else ())
 
         def make():
             s = self.system(changes, speed_kmh)
             f = np.arange(TABLE_DF_HZ, TABLE_F_MAX_HZ + 1e-9, TABLE_DF_HZ)
             g = np.zeros(len(s.tyre_names))
-            g[s.driving] = 1.0
+            g[[i for i in s.driving if bogie is None or s.tyre_names[i].split("_")[1] == bogie]] = 1.0
             return f, s.pattern_transfer(f, g[:, None], delayed)[:, :, 0]
 
         return self._tables.get_or(key, make)

@@ -44,8 +44,12 @@ def _fft_size(n: int) -> int:
     return 1 << int(np.ceil(np.log2(max(n, 2))))
 
 
-def unit_template(bank: ModelBank, record: Record, length_m: float, changes=None):
+def unit_template(bank: ModelBank, record: Record, length_m: float, changes=None, bogie: str | None = None):
     """Response to a 1 m deep dip passing the car centre at t = 0, on a circular grid.
+
+    With ``bogie`` (``front`` or ``rear``): the response to that bogie's driving tyres
+    alone, the bogie centre (the mean position ``x_b`` of its driving tyres) passing
+    the dip at t = 0.
 
     Returns
     -------
@@ -63,8 +67,10 @@ def unit_template(bank: ModelBank, record: Record, length_m: float, changes=None
     t = np.where(t > n_fft / fs / 2, t - n_fft / fs, t)            # wrap: t in [-T/2, T/2)
     u, _ = local_dip(v * t, 0.0, 1.0, length_m)
     U = np.fft.rfft(u)
-    table = bank.driving_table(changes, record.speed_kmh, delayed=True)
+    table = bank.driving_table(changes, record.speed_kmh, delayed=True, bogie=bogie)
     R = interpolate_table(table, f)[:, record.channel_index]          # (n_f, n_ch)
+    if bogie is not None:
+        R = R * np.exp(-2j * np.pi * f * bogie_x(bank, record, bogie) / v)[:, None]
     taper = np.clip((F_MAX_HZ - f) / 3.0, 0.0, 1.0)
     taper = 0.5 - 0.5 * np.cos(np.pi * taper)
     Y = (R * (U * taper)[:, None]).T
@@ -91,7 +97,14 @@ def transient_psd(bank: ModelBank, record: Record, position_m: float, depth_m: f
     return p[:, record.grid.band]
 
 
-def matched_filter(bank: ModelBank, record: Record, length_m: float, model_psd_fn, changes=None):
+def bogie_x(bank: ModelBank, record: Record, bogie: str, changes=None) -> float:
+    """Longitudinal position of a bogie's centre: the mean of its driving tyres', m."""
+    s = bank.system(changes, record.speed_kmh)
+    return float(np.mean([s.a[i] for i in s.driving if s.tyre_names[i].split("_")[1] == bogie]))
+
+
+def matched_filter(bank: ModelBank, record: Record, length_m: float, model_psd_fn, changes=None,
+                   bogie: str | None = None):
     """Whitened correlation of a record with the unit-depth template.
 
     Parameters
@@ -99,18 +112,22 @@ def matched_filter(bank: ModelBank, record: Record, length_m: float, model_psd_f
     model_psd_fn : callable
         ``f (Hz array) -> (n_channels, n_f)``: the random part's PSD of the model (track
         and noise) used as the whitening weight.
+    bogie : str, optional
+        Correlate with one bogie's template (:func:`unit_template`): ``t_c`` is then the
+        time of that bogie's centre over the defect.
 
     Returns
     -------
     t_c : ndarray, shape (n_lags,)
-        Candidate times of the car centre over the defect, s from the record's start.
+        Candidate times of the car centre over the defect, s from the record's start
+        (from -8 s to the record's length plus 8 s).
     r : ndarray
         Whitened correlation per lag: the least-squares depth at that lag is ``r /
         energy`` (m) and ``r^2 / energy`` its gain in log-likelihood.
     energy : float
         Whitened energy E of the unit template (per m^2 of depth).
     """
-    f, Y, n_fft = unit_template(bank, record, length_m, changes)
+    f, Y, n_fft = unit_template(bank, record, length_m, changes, bogie)
     band = (f >= BAND_HZ[0]) & (f <= BAND_HZ[1])
     # E|X_k|^2 of the random part in rfft line k: S(f_k) fs n / 2 (one-sided S)
     S = np.maximum(model_psd_fn(f[band]), 1e-30) * record.fs * n_fft / 2
@@ -123,6 +140,7 @@ def matched_filter(bank: ModelBank, record: Record, length_m: float, model_psd_f
     # irfft(c) n = 2 Re sum_k c_k exp(i 2 pi k n / n_fft) over k >= 1 (no DC in the band)
     r = 0.5 * np.fft.irfft(cross, n=n_fft) * n_fft
     energy = float(np.sum(np.abs(Y[:, band]) ** 2 / S))
+    # lags of -PAD_S .. duration + PAD_S fit in n_fft (>= n_samples + 2 n_pad) without wrapping
     lags = np.arange(n_fft)
-    t_c = np.where(lags > n_fft / 2, lags - n_fft, lags) / record.fs
+    t_c = np.where(lags >= record.grid.n_samples + int(round(PAD_S * record.fs)), lags - n_fft, lags) / record.fs
     return t_c, r, energy

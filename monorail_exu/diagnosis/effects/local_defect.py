@@ -18,10 +18,8 @@ from monorail_exu.diagnosis.fitting import Context, Fit, baseline_objective, obj
 from monorail_exu.diagnosis.locate import base_model
 from monorail_exu.diagnosis.records import Record
 from monorail_exu.diagnosis.transient import matched_filter, transient_psd
+from monorail_exu.diagnosis.transient_search import DEFECT_LENGTHS_M, random_psd_fn
 from monorail_exu.errors import CaseError
-
-#: Defect lengths tried, m.
-DEFECT_LENGTHS_M = (0.5, 1.0, 2.0, 4.0)
 
 
 def check(effect: str, p: dict) -> dict:
@@ -55,25 +53,13 @@ class _DefectModel:
         return self._cache[record.name]
 
 
-def _random_psd_fn(ctx: Context, record: Record):
-    """``f -> (n_ch, n_f)``: the baseline's random part (track and noise) at any frequency,
-    interpolated from the band bins (flat beyond them)."""
-    model = base_model(ctx.bank, record, ctx.nuisance)
-    fb = record.grid.band_hz
-
-    def fn(f):
-        return np.array([np.interp(f, fb, m) for m in model])
-
-    return fn
-
-
 def fit_local_defect(ctx: Context) -> Fit:
     """Position, depth and length of a dip by a matched filter on the FIT records."""
     best = None
     for length in DEFECT_LENGTHS_M:
         curves = []
         for r in ctx.fit:
-            t_c, corr, energy = matched_filter(ctx.bank, r, length, _random_psd_fn(ctx, r))
+            t_c, corr, energy = matched_filter(ctx.bank, r, length, random_psd_fn(ctx.bank, r, ctx.nuisance))
             reach = 6.5 / r.speed                       # front/rear tyres ahead/behind the centre
             inside = (t_c > -reach) & (t_c < r.duration_s + reach)
             order = np.argsort(t_c[inside])
