@@ -123,7 +123,7 @@ def confirm_in_time_domain(diagnosis) -> dict:
         simulated realisation and the linear model.
     """
     fit = diagnosis.verdict.fit
-    holdout = [p for p in diagnosis.pieces if p.role == "holdout"]
+    holdout = diagnosis.judged_records()
     bank = diagnosis.bank
     nuis: Nuisance = fit.nuisance
     if fit.effect in ("wheel_oor", "wheel_polygon", "beam_span", "local_defect"):

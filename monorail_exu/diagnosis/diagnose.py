@@ -15,6 +15,14 @@
    baseline is below :data:`NONE_GAP_DB`, or the best effect leaves more than
    :data:`NONE_RATIO` of it.
 
+Transients. A local defect adds little to an averaged spectrum; it is searched for in
+time (:mod:`.transient_search`, a matched filter over every lag of every run). A
+significant one is part of every track-scale fit (its PSD is subtracted from the
+measurement there), so that the rough-track explanation does not absorb its energy.
+Where the averaged spectra say ``none``, ``local_defect`` is judged in time on its
+passage evidence: held out, or in sample for a defect seen once
+(:mod:`.transient_verdict`).
+
 Optionally (``confirm=True``) the verdict's deterministic part (its lines or transient)
 is simulated in the time domain at every hold-out speed with a smooth track and its
 Welch PSD replaces the linear one; the resulting gap is reported beside the linear one
@@ -37,6 +45,8 @@ from monorail_exu.diagnosis.effects import CATALOGUE, EFFECTS, FITTERS
 from monorail_exu.diagnosis.fitting import Context, Fit, baseline_circumference
 from monorail_exu.diagnosis.locate import Peak, base_model, candidate_exclusions, find_peaks, fit_nuisance
 from monorail_exu.diagnosis.records import Record, build_records, check_lengths
+from monorail_exu.diagnosis.transient_search import TransientDetection, detect_transient, transient_extra
+from monorail_exu.diagnosis.transient_verdict import TransientJudgement, judge_transient
 from monorail_exu.errors import CaseError, MeasurementError
 from monorail_exu.files.measurement import Measurement, read_measurement
 from monorail_exu.files.plain import json_text, plain
@@ -64,15 +74,19 @@ class HypothesisResult:
     fit: Fit
     gap_after: float
     score: float
+    in_sample: bool = False
 
     @property
     def effect(self) -> str:
         return self.fit.effect
 
     def as_dict(self) -> dict:
-        return {"effect": self.effect, "score": round(self.score, 4),
-                "parameters": contract_parameters(self.effect, self.fit.parameters),
-                "gap_after": round(self.gap_after, 4)}
+        out = {"effect": self.effect, "score": round(self.score, 4),
+               "parameters": contract_parameters(self.effect, self.fit.parameters),
+               "gap_after": round(self.gap_after, 4)}
+        if self.in_sample:
+            out["in_sample"] = True
+        return out
 
 
 @dataclass
@@ -105,6 +119,11 @@ class Diagnosis:
         Time-domain check of the verdict (see :func:`confirm_in_time_domain`).
     timing_s : dict
         Wall time per step.
+    detection : TransientDetection or None
+        The most significant transient found in time.
+    judgement : TransientJudgement or None
+        ``local_defect`` judged in time on its passage evidence (a significant
+        transient only); in sample for a defect seen once.
     """
 
     dataset: str
@@ -126,6 +145,19 @@ class Diagnosis:
     confirmation: dict | None = None
     timing_s: dict = field(default_factory=dict)
     warnings: list = field(default_factory=list)
+    detection: TransientDetection | None = None
+    judgement: TransientJudgement | None = None
+
+    @property
+    def in_sample(self) -> bool:
+        """The verdict is judged on its fit records (a defect seen once)."""
+        return self.verdict.in_sample
+
+    def judged_records(self) -> list:
+        """The records the verdict is judged on: the hold-out records, or in sample the runs."""
+        if self.in_sample and self.judgement is not None:
+            return list(self.judgement.records)
+        return [p for p in self.pieces if p.role == "holdout"]
 
     @property
     def ratio(self) -> float:
@@ -186,6 +218,7 @@ class Diagnosis:
             out["details"] = details
         if self.confirmation is not None:
             out["confirmation"] = plain(self.confirmation)
+        _transient_keys(self, out)
         return out
 
     def to_json(self, indent: int = 2) -> str:
@@ -356,6 +389,7 @@ def diagnose(measurement, baseline=None, *, effects=EFFECTS, confirm: bool = Tru
     peaks = _all_peaks(bank, runs, nuisance)
     exclusions = _exclusions_with_peaks(every, runs, peaks, c_mean)
     nuisance = fit_nuisance(bank, runs, exclusions, track_scale=nuisance.track_scale)
+    nuisance, detection, scale_extra = _transient_nuisance(bank, runs, every, exclusions, nuisance)
     models = {r.name: base_model(bank, r, nuisance) for r in runs}
     peaks = _all_peaks(bank, runs, nuisance)
     timing["locate"] = time.perf_counter() - t0
@@ -367,7 +401,8 @@ def diagnose(measurement, baseline=None, *, effects=EFFECTS, confirm: bool = Tru
     timing["characterise"] = time.perf_counter() - t0
 
     # 3: explain
-    ctx = Context(bank, fit_records, hold_records, runs, nuisance, exclusions, character.constant_hz, circ)
+    ctx = Context(bank, fit_records, hold_records, runs, nuisance, exclusions, character.constant_hz, circ,
+                  scale_extra=scale_extra)
     fits = []
     for effect in ["none"] + [e for e in effects if e != "none"]:
         if effect not in FITTERS:
@@ -390,10 +425,13 @@ def diagnose(measurement, baseline=None, *, effects=EFFECTS, confirm: bool = Tru
         verdict = results[0]
     else:
         verdict = best
+    judgement, results, verdict = _judge_in_time(ctx, runs, detection, fits, results, verdict, timing)
     ordered = sorted(results, key=lambda h: (-h.score, h.gap_after, EFFECTS.index(h.effect)))
-    if verdict.effect == "none":
-        ordered = [results[0]] + [h for h in ordered if h.effect != "none"]
+    if verdict.effect == "none" or verdict.in_sample:
+        ordered = [verdict] + [h for h in ordered if h is not verdict]
     after = verdict.gap_after
+    if verdict.in_sample:
+        before = judgement.before
     log.info("verdict %s: hold-out gap %.3f -> %.3f dB", verdict.effect, before, after)
 
     diagnosis = Diagnosis(
@@ -402,7 +440,10 @@ def diagnose(measurement, baseline=None, *, effects=EFFECTS, confirm: bool = Tru
         noise_floor={c: float(v) for c, v in zip(channels, nuisance.noise)},
         peaks=peaks, character=character, hypotheses=ordered, verdict=verdict, before=before, after=after,
         fit_runs=[r.name for r in fit_records], holdout_runs=[r.name for r in hold_records],
-        runs=runs, pieces=pieces, bank=bank, measurement=measurement, timing_s=timing, warnings=notes)
+        runs=runs, pieces=pieces, bank=bank, measurement=measurement, timing_s=timing, warnings=notes,
+        detection=detection, judgement=judgement)
+    if verdict.in_sample:
+        diagnosis.fit_runs = diagnosis.holdout_runs = [r.name for r in judgement.records]
     if confirm and verdict.effect != "none":
         t0 = time.perf_counter()
         try:
@@ -439,3 +480,70 @@ def _exclusions_with_peaks(records: list[Record], runs: list[Record], peaks: lis
     for r in records:
         out[r.name] = candidate_exclusions(r, c_mean, sorted(by_run.get(r.run, ())))
     return out
+
+
+# --------------------------------------------------------------------------------------
+# transients: a local defect found in time
+# --------------------------------------------------------------------------------------
+def _transient_nuisance(bank: ModelBank, runs: list[Record], records: list[Record], exclusions: dict, nuisance):
+    """Search the runs for a transient; with a significant one, refit the nuisances with
+    its PSD left out of the track-scale fit and search again at the refitted scale.
+
+    Returns
+    -------
+    nuisance, detection, scale_extra
+        ``scale_extra``: per record name (runs and pieces) the transient's PSD, for
+        every later track-scale refit; None without a significant transient (the
+        nuisances are then returned unchanged).
+    """
+    detection = detect_transient(bank, runs, nuisance)
+    extra = transient_extra(bank, runs, detection)
+    if extra is None:
+        return nuisance, detection, None
+    nuisance = fit_nuisance(bank, runs, exclusions, track_scale=nuisance.track_scale, extra=extra)
+    detection = detect_transient(bank, runs, nuisance)
+    log.info("transient in time: %s", detection.as_dict())
+    return nuisance, detection, transient_extra(bank, records, detection)
+
+
+def _judge_in_time(ctx: Context, runs: list[Record], detection: TransientDetection | None, fits: list,
+                   results: list, verdict, timing: dict):
+    """``local_defect`` judged in time (:func:`.transient_verdict.judge_transient`).
+
+    A defect seen once gets its in-sample hypothesis in place of the one fitted on the
+    fit records alone. Where the averaged spectra give ``none`` and both bogies'
+    passages hold as evidence, ``local_defect`` becomes the verdict (flagged in sample
+    for a defect seen once).
+
+    Returns
+    -------
+    judgement, results, verdict
+    """
+    t0 = time.perf_counter()
+    judgement = judge_transient(ctx, runs, detection, fits)
+    if judgement is None:
+        return None, results, verdict
+    timing["judge in time"] = time.perf_counter() - t0
+    if judgement.in_sample:
+        score = 0.0 if judgement.before <= 0 else float(np.clip(1.0 - judgement.after / judgement.before, 0, 1))
+        hypothesis = HypothesisResult(judgement.fit, judgement.after, score, in_sample=True)
+        results = [hypothesis if h.effect == "local_defect" else h for h in results]
+    log.info("local defect in time (%s): gap %.3f -> %.3f dB, evidence %s",
+             "in sample" if judgement.in_sample else "held out", judgement.before, judgement.after,
+             "holds" if judgement.holds else "fails")
+    if verdict.effect == "none" and judgement.holds:
+        verdict = next(h for h in results if h.effect == "local_defect")
+    return judgement, results, verdict
+
+
+def _transient_keys(diagnosis: Diagnosis, out: dict) -> None:
+    """The keys of a transient in ``diagnosis.json``: ``gap.defect_search`` (a
+    significant transient), ``verdict.evidence`` (a ``local_defect`` verdict judged in
+    time) and ``shrinkage.in_sample`` (a defect seen once)."""
+    det = diagnosis.detection
+    if det is not None and det.significant:
+        out["gap"]["defect_search"] = det.as_dict()
+    if diagnosis.judgement is not None and diagnosis.verdict.effect == "local_defect":
+        out["verdict"]["evidence"] = diagnosis.judgement.evidence()
+    if diagnosis.in_sample:
+        out["shrinkage"]["in_sample"] = True

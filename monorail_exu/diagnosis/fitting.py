@@ -43,6 +43,9 @@ class Context:
         Frequency of a speed-independent excess peak (a structural mode), if found.
     circumference : dict
         Rolling circumference per bogie of the baseline, m.
+    scale_extra : dict or None
+        Per record name the PSD of a transient found in time (band bins), left out of
+        every track-scale refit (:func:`refit_scale`); None without one.
     """
 
     bank: ModelBank
@@ -53,6 +56,7 @@ class Context:
     exclusions: dict
     constant_hz: float | None = None
     circumference: dict = field(default_factory=dict)
+    scale_extra: dict | None = None
 
 
 @dataclass
@@ -109,7 +113,8 @@ def baseline_objective(ctx: Context) -> float:
 def refit_scale(ctx: Context, changes, records=None) -> Nuisance:
     """Track scale refitted for a case variant (noise floor kept)."""
     recs = ctx.fit if records is None else records
-    ts = fit_track_scale(ctx.bank, recs, ctx.nuisance.noise, ctx.nuisance.track_scale, ctx.exclusions, changes)
+    ts = fit_track_scale(ctx.bank, recs, ctx.nuisance.noise, ctx.nuisance.track_scale, ctx.exclusions, changes,
+                         ctx.scale_extra)
     return Nuisance(ts, ctx.nuisance.noise)
 
 

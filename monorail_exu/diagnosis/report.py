@@ -28,6 +28,7 @@ from monorail_exu.analysis.sperling import sperling_index
 from monorail_exu.diagnosis.characterise import band_energy
 from monorail_exu.diagnosis.gap import log_ratio_db
 from monorail_exu.diagnosis.records import Record
+from monorail_exu.diagnosis.report_transient import transient_lines
 from monorail_exu.files.atomic import atomic_write_text
 from monorail_exu.files.results import staged_folder
 from monorail_exu.files.tables import write_columns
@@ -414,7 +415,8 @@ def write_report(diagnosis, folder: Path) -> Path:
         "",
         f"Hold-out gap `{s['metric']}`: {s['before']:.3f} dB with the baseline, {s['after']:.3f} dB with the "
         f"verdict (ratio {s['ratio']:.3f}). Fitted on {', '.join(s['fit_runs'])}; judged on "
-        f"{', '.join(s['holdout_runs'])}.",
+        f"{', '.join(s['holdout_runs'])}" + (" (in sample: a defect seen once, judged on its passages; see "
+                                             "below)." if s.get("in_sample") else "."),
         "",
         "Rule for `none`: the verdict is `none` when the baseline's hold-out gap is below "
         f"{_none_gap():g} dB or the best effect leaves more than {_none_ratio():g} of it.",
@@ -460,6 +462,9 @@ def write_report(diagnosis, folder: Path) -> Path:
         lines.append("| - | - | - | - | no significant peak |")
     if "stft" in figs:
         lines += ["", f"![STFT]({figs['stft']})"]
+    transient = transient_lines(diagnosis, folder, _save)
+    if transient:
+        lines += [""] + transient[:-1]
     lines += ["", "## Hypotheses", "",
               "Every effect fitted on the fit records, scored on the hold-out records "
               "(score = 1 - gap_after / before, clipped to [0, 1]).", "",
