@@ -7,7 +7,9 @@ The Welch PSD of that response is deterministic, so it needs no averaging: it re
 the linear model's deterministic part, the linear random part (track at the fitted scale
 and the noise floor) is kept, and the gap metric is recomputed on the hold-out records.
 This checks the linear superposition at the fitted amplitudes (tyre lift-off, the
-nonlinear tyre law, the coherent sum of all lines in the time domain).
+nonlinear tyre law, the coherent sum of all lines in the time domain). A local defect's
+response lives within 8 s of its passage: only that stretch is simulated, the rest of
+the record is zero.
 
 Effects that change the vehicle (flexible mode, parameter mismatch): one simulation per
 hold-out speed of the fitted vehicle over the baseline track at the fitted scale; its
@@ -35,6 +37,7 @@ from monorail_exu.diagnosis.lines import BOGIES, pattern_vectors
 from monorail_exu.diagnosis.locate import Nuisance
 from monorail_exu.diagnosis.records import Record
 from monorail_exu.diagnosis.spectra import measured_psd
+from monorail_exu.diagnosis.transient import PAD_S
 from monorail_exu.simulation.run import simulate_run
 
 log = logging.getLogger(__name__)
@@ -95,20 +98,42 @@ def _run_changes(record: Record, duration_s: float) -> dict:
             "run.sample_rate_hz": float(record.fs), "run.run_in_s": RUN_IN_S, "solver.step_s": step}
 
 
-def _simulated_psd(case: Case, record: Record) -> np.ndarray:
-    """Welch PSD (band bins) of a simulation matching a record's speed, rate and slice."""
-    t1 = record.t0_s + record.duration_s
-    c = case.with_overrides(_run_changes(record, t1))
-    r = simulate_run(c, record.speed_kmh).response
-    i0 = int(round(record.t0_s * record.fs))
+def _simulated_psd(case: Case, record: Record, window_s: tuple[float, float] | None = None) -> np.ndarray:
+    """Welch PSD (band bins) of a simulation matching a record's speed, rate and slice.
+
+    With ``window_s = (lo, hi)`` (s from the record's start) only that stretch is
+    simulated (from the track position the car centre has there) and the rest of the
+    record is zero: the response of a smooth track with one local defect, which has
+    decayed outside the window (all of the record for an empty window).
+    """
     n = record.grid.n_samples
+    if window_s is None:
+        t1 = record.t0_s + record.duration_s
+        c = case.with_overrides(_run_changes(record, t1))
+        i0, offset = int(round(record.t0_s * record.fs)), 0
+    elif window_s[1] <= window_s[0]:
+        return np.zeros((len(record.channels), record.grid.band_hz.size))    # the record never meets it
+    else:
+        lo, hi = window_s
+        c = case.with_overrides({**_run_changes(record, hi - lo),
+                                 "track.start_position_m": case.track.start_position_m + record.speed * (
+                                     record.t0_s + lo)})
+        i0, offset = 0, int(round(lo * record.fs))
+    r = simulate_run(c, record.speed_kmh).response
     out = []
     for ch in record.channels:
-        x = np.asarray(r.channels[ch])[i0:i0 + n]
-        if x.size < n:
-            x = np.concatenate([x, np.zeros(n - x.size)])
+        x = np.zeros(n)
+        part = np.asarray(r.channels[ch])[i0:i0 + n - offset]
+        x[offset:offset + part.size] = part
         out.append(measured_psd(x, record.fs)[record.grid.band])
     return np.array(out)
+
+
+def _defect_window(fit, record: Record) -> tuple[float, float]:
+    """The stretch of a record (s from its start) where a local defect's response lives:
+    the car centre's passage plus or minus :data:`monorail_exu.diagnosis.transient.PAD_S`."""
+    t_c = (fit.detail["position_m"] - record.position_origin_m) / record.speed
+    return max(0.0, t_c - PAD_S), min(record.duration_s, t_c + PAD_S)
 
 
 def confirm_in_time_domain(diagnosis) -> dict:
@@ -127,17 +152,19 @@ def confirm_in_time_domain(diagnosis) -> dict:
     bank = diagnosis.bank
     nuis: Nuisance = fit.nuisance
     if fit.effect in ("wheel_oor", "wheel_polygon", "beam_span", "local_defect"):
-        items_lin, items_td = [], []
+        items_lin, items_td, simulations = [], [], 0
         for r in holdout:
             case = _effect_case(diagnosis, fit, r)
-            det = _simulated_psd(case, r)
+            window = _defect_window(fit, r) if fit.effect == "local_defect" else None
+            simulations += window is None or window[1] > window[0]
+            det = _simulated_psd(case, r, window)
             base = (nuis.track_scale ** 2 * bank.track_band(None, r)[r.channel_index]
                     + nuis.noise[r.channel_index][:, None] + bank.fixed_content(None, r))
             items_td.append((r.band_psd, base + det, r.n_segments))
             items_lin.append((r.band_psd, fit.model(bank, r), r.n_segments))
         return {"method": "deterministic part simulated with simulate_run on a smooth track at every hold-out "
                           "record; linear random part and noise floor kept",
-                "simulations": len(holdout),
+                "simulations": simulations,
                 "gap_after_linear": round(gap_db(items_lin), 4),
                 "gap_after_time_domain": round(gap_db(items_td), 4)}
     # a changed vehicle: one realisation per hold-out speed against the linear model
