@@ -17,11 +17,15 @@ dip within 1 % of its twin's.
 from __future__ import annotations
 
 import json
+from dataclasses import replace
 
+import numpy as np
 import pytest
 
 from monorail_exu.diagnosis import diagnose, write_diagnosis
 from monorail_exu.diagnosis.synth import synthesize
+from monorail_exu.diagnosis.transient import transient_signal
+from monorail_exu.diagnosis.transient_search import detect_transient
 from monorail_exu.files.measurement import read_measurement
 
 DURATION_S = 60.0
@@ -129,3 +133,26 @@ def test_a_dip_passed_once_is_judged_in_sample_on_its_passages(store, tmp_path):
     assert "## Local defect in time" in report and "in sample" in report
     assert (out / "passages_run_70kmh.png").is_file() and "passages_run_70kmh.png" in report
     assert json.loads((out / "diagnosis.json").read_text())["shrinkage"]["in_sample"] is True
+
+
+@pytest.mark.parametrize("time_s", [4.0, 30.0, 55.0])
+def test_the_search_places_a_model_dip_anywhere_in_a_long_record(store, time_s):
+    """The linear model's own response to a 3 mm dip of 1 m at a known passage time of
+    the 70 km/h record (early, mid-record, and beyond the middle of the FFT grid), in
+    white noise of the synthetic sensors' density (2e-5 (m/s^2)^2/Hz on the car body,
+    2e-4 on the bogies): found, placed within 0.1 m (one sample is 0.097 m), its depth
+    within four standard errors (depth / statistic)."""
+    d = store.diagnosis("twin")
+    run = next(r for r in d.runs if r.speed_kmh == 70.0)
+    position = run.position_origin_m + run.speed * time_s
+    y = transient_signal(d.bank, run, position, 3e-3, 1.0)
+    rng = np.random.default_rng(7)
+    sigma = {c: np.sqrt((2e-4 if c.startswith("bogie_") else 2e-5) * run.fs / 2) for c in run.channels}
+    data = {c: y[j] + sigma[c] * rng.standard_normal(y.shape[1]) for j, c in enumerate(run.channels)}
+    det = detect_transient(d.bank, [replace(run, data=data)], d.verdict.fit.nuisance)
+    print(det.as_dict())
+    assert det.significant
+    assert det.position_m == pytest.approx(position, abs=0.1)
+    assert det.time_s == pytest.approx(time_s, abs=0.1 / run.speed)
+    assert det.length_m == 1.0
+    assert abs(det.depth_m - 3e-3) <= 4 * det.depth_m / det.z
