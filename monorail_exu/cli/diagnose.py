@@ -47,7 +47,12 @@ def diagnose_command(args) -> int:
     v, s = d["verdict"], d["shrinkage"]
     params = ", ".join(f"{k} {x:.4g}" if isinstance(x, float) else f"{k} {x}" for k, x in v["parameters"].items())
     print(f"verdict: {v['effect']}" + (f" ({params})" if params else ""))
-    print(f"hold-out gap {s['metric']}: {s['before']:.3f} dB -> {s['after']:.3f} dB (ratio {s['ratio']:.3f}), "
+    label = "in-sample gap (a defect seen once)" if s.get("in_sample") else "hold-out gap"
+    print(f"{label} {s['metric']}: {s['before']:.3f} dB -> {s['after']:.3f} dB (ratio {s['ratio']:.3f}), "
           f"track scale {d['track_scale']:.3f}")
+    if "evidence" in v:
+        seen = "; ".join(f"{p['run']} {p['bogie']} bogie predicted {p['passage_time_s']:.2f} s, excess at "
+                         f"{p['excess_time_s']:.2f} s" for p in v["evidence"]["passages"])
+        print(f"passages ({'evidence holds' if v['evidence']['holds'] else 'evidence does not hold'}): {seen}")
     print(f"diagnosis written to {out}")
     return 0
