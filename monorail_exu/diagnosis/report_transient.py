@@ -41,6 +41,7 @@ def figure_passages(diagnosis, record, passages) -> Figure:
                                      (x - y[j], "residual", dict(color="tab:blue", lw=0.9, ls="--"))):
             ax.semilogy(t[show], envelope(series, record.fs)[show], label=label, **style)
         ax.axhline(e0, color="grey", lw=0.8, label="random part (expected)")
+        ax.set_ylim(bottom=1e-2 * e0)
         for q in passages:
             ax.axvline(q.passage_time_s, color="tab:green", lw=0.8)
             ax.axvspan(q.passage_time_s - TIME_TOLERANCE_S, q.passage_time_s + TIME_TOLERANCE_S,
