@@ -426,7 +426,8 @@ def diagnose(measurement, baseline=None, *, effects=EFFECTS, confirm: bool = Tru
     else:
         verdict = best
     judgement, results, verdict = _judge_in_time(ctx, runs, detection, fits, results, verdict, timing)
-    ordered = sorted(results, key=lambda h: (-h.score, h.gap_after, EFFECTS.index(h.effect)))
+    # an in-sample score is not comparable with the hold-out ones: after them, unless the verdict
+    ordered = sorted(results, key=lambda h: (h.in_sample, -h.score, h.gap_after, EFFECTS.index(h.effect)))
     if verdict.effect == "none" or verdict.in_sample:
         ordered = [verdict] + [h for h in ordered if h is not verdict]
     after = verdict.gap_after
