@@ -295,9 +295,9 @@ class LayeredBank:
         """Track response of the variant on the noise bins (see :meth:`ModelBank.track_noise_band`)."""
         return self.parent.track_noise_band(self._with(changes), record)
 
-    def driving_table(self, changes: dict | None, speed_kmh: float, delayed: bool):
+    def driving_table(self, changes: dict | None, speed_kmh: float, delayed: bool, bogie: str | None = None):
         """Driving-tyre transfer table of the variant (see :meth:`ModelBank.driving_table`)."""
-        return self.parent.driving_table(self._with(changes), speed_kmh, delayed)
+        return self.parent.driving_table(self._with(changes), speed_kmh, delayed, bogie)
 
     def has_fixed_content(self) -> bool:
         """Whether the layered baseline carries deterministic content."""
