@@ -1,0 +1,55 @@
+"""A speed profile through a steady curve: the curve's loads follow v(t) and the traction
+the profile's a(t) (smooth beam, no out-of-round).
+
+Hand calculation (quasi-static, Newton in the canted track frame): at each time the tyres
+carry laterally sum_i m_i (v(t)^2 kappa cos phi - g sin phi) and longitudinally
+sum_i m_i a(t) over car body and bogies.
+"""
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from monorail_exu.config.case import Case
+from monorail_exu.simulation.run import simulate_run
+
+R, E = 300.0, 0.06
+PHI = np.arctan(E)
+V0, V1, T = 40.0, 60.0, 16.0     # km/h, km/h, s: a = 0.347 m/s^2
+
+
+@pytest.fixture(scope="module")
+def run():
+    case = Case({"format": "monorail-case/1",
+                 "run": {"speed_profile": [[0.0, V0], [T, V1]], "run_in_s": 4},
+                 "track": {"scale": 0, "start_position_m": 50.0,
+                           "route": [{"type": "curve", "length_m": 3000.0, "radius_m": R, "superelevation": E}]}},
+                "curve_profile.yaml")
+    return case, simulate_run(case, None)
+
+
+def window_sum(result, suffix, t, half=0.5):
+    """Sum over all tyres of one force component (N), mean over t +- half (s of the record)."""
+    inside = np.abs(result.forces["time"] - t) <= half
+    names = [k for k in result.force_components if k.endswith(suffix)]
+    assert len(names) == 20
+    return float(np.mean(sum(result.force_components[k][inside] for k in names)))
+
+
+def test_lateral_tyre_force_follows_the_speed(run):
+    case, result = run
+    m, g = case.vehicle.total_mass, case.vehicle.gravity
+    for t in (6.0, 10.0, 14.0):
+        v = (V0 + (V1 - V0) * t / T) / 3.6
+        expected = m * (v * v / R * np.cos(PHI) - g * np.sin(PHI))
+        measured = window_sum(result, "_fy", t)
+        assert measured == pytest.approx(expected, abs=0.03 * abs(m * (V1 / 3.6) ** 2 / R)), t
+
+
+def test_longitudinal_tyre_force_carries_the_acceleration(run):
+    case, result = run
+    a = (V1 - V0) / 3.6 / T
+    expected = case.vehicle.total_mass * a
+    for t in (6.0, 10.0, 14.0):
+        assert window_sum(result, "_fx", t) == pytest.approx(expected, rel=0.02), t
+    assert result.curve is not None and result.curve["radius_m"] == pytest.approx(R)
