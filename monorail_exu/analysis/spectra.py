@@ -385,8 +385,9 @@ def wavelength(speed, frequency_hz):
     return float(result) if result.ndim == 0 else result
 
 
-def _travelled_distance(speed, n: int, fs: float) -> np.ndarray:
-    """Distance in m at each sample for a constant speed or a per-sample speed."""
+def travelled_distance(speed, n: int, fs: float) -> np.ndarray:
+    """Travelled distance in m at each sample (0 at the first) for a constant speed or a
+    per-sample speed in m/s: the trapezoidal integral of the speed over time."""
     v = np.asarray(speed, dtype=float)
     if v.ndim == 0:
         return _positive(float(v), "speed") * np.arange(n) / fs
@@ -435,7 +436,7 @@ def order_spectrum(x, fs, speed, window="hann", detrend=True, distance_step=None
     """
     x = _as_signal(x)
     fs = _positive(fs, "fs")
-    distance = _travelled_distance(speed, x.size, fs)
+    distance = travelled_distance(speed, x.size, fs)
     step = distance[-1] / (x.size - 1) if distance_step is None else _positive(distance_step, "distance_step")
     n_grid = int(np.floor(distance[-1] / step * (1 + 1e-12))) + 1
     if n_grid < 2:

@@ -36,7 +36,15 @@ from monorail_exu.diagnosis.characterise import Characterisation, characterise
 from monorail_exu.diagnosis.effects import CATALOGUE, EFFECTS, FITTERS
 from monorail_exu.diagnosis.fitting import Context, Fit, baseline_circumference
 from monorail_exu.diagnosis.locate import Peak, base_model, candidate_exclusions, find_peaks, fit_nuisance
-from monorail_exu.diagnosis.records import Record, build_records, check_lengths
+from monorail_exu.diagnosis.order_character import RunOrders, characterise_in_distance, run_orders
+from monorail_exu.diagnosis.records import (
+    Record,
+    build_records,
+    build_varying_speed_records,
+    check_lengths,
+    has_varying_speed,
+)
+from monorail_exu.diagnosis.spectra import welch_grid
 from monorail_exu.errors import CaseError, MeasurementError
 from monorail_exu.files.measurement import Measurement, read_measurement
 from monorail_exu.files.plain import json_text, plain
@@ -126,6 +134,7 @@ class Diagnosis:
     confirmation: dict | None = None
     timing_s: dict = field(default_factory=dict)
     warnings: list = field(default_factory=list)
+    orders: list = field(repr=False, default_factory=list)
 
     @property
     def ratio(self) -> float:
@@ -340,7 +349,7 @@ def diagnose(measurement, baseline=None, *, effects=EFFECTS, confirm: bool = Tru
     for note in notes:
         log.warning(note)
         warnings.warn(note, stacklevel=2)
-    runs, pieces = build_records(measurement, per_run, channels)
+    runs, pieces = records_of(measurement, per_run, channels, case)
     fit_records = [p for p in pieces if p.role == "fit"]
     hold_records = [p for p in pieces if p.role == "holdout"]
     bank = ModelBank(case, channels)
@@ -364,6 +373,9 @@ def diagnose(measurement, baseline=None, *, effects=EFFECTS, confirm: bool = Tru
     t0 = time.perf_counter()
     lam_max = case.track.wavelength_band_m[1]
     character = characterise(runs, models, peaks, {r.name: r.speed / lam_max for r in runs})
+    tracks = []
+    if has_varying_speed(measurement):
+        character, tracks = characterise_varying_speed(measurement, runs, models, character, case)
     timing["characterise"] = time.perf_counter() - t0
 
     # 3: explain
@@ -402,7 +414,8 @@ def diagnose(measurement, baseline=None, *, effects=EFFECTS, confirm: bool = Tru
         noise_floor={c: float(v) for c, v in zip(channels, nuisance.noise)},
         peaks=peaks, character=character, hypotheses=ordered, verdict=verdict, before=before, after=after,
         fit_runs=[r.name for r in fit_records], holdout_runs=[r.name for r in hold_records],
-        runs=runs, pieces=pieces, bank=bank, measurement=measurement, timing_s=timing, warnings=notes)
+        runs=runs, pieces=pieces, bank=bank, measurement=measurement, timing_s=timing, warnings=notes,
+        orders=tracks)
     if confirm and verdict.effect != "none":
         t0 = time.perf_counter()
         try:
@@ -439,3 +452,36 @@ def _exclusions_with_peaks(records: list[Record], runs: list[Record], peaks: lis
     for r in records:
         out[r.name] = candidate_exclusions(r, c_mean, sorted(by_run.get(r.run, ())))
     return out
+
+
+# --------------------------------------------------------------------------------------
+# runs at varying speed (docs/diagnosis-output.md, "Runs at varying speed")
+# --------------------------------------------------------------------------------------
+def records_of(measurement: Measurement, per_run: list[list[str]], channels: list[str], case: Case
+               ) -> tuple[list[Record], list[Record]]:
+    """Whole-run and fit / hold-out records; a data set whose runs carry a per-sample speed
+    gets :func:`~monorail_exu.diagnosis.records.build_varying_speed_records` (every record
+    at its own mean speed, which must lie in the vehicle's speed range)."""
+    if not has_varying_speed(measurement):
+        return build_records(measurement, per_run, channels)
+    runs, pieces = build_varying_speed_records(measurement, per_run, channels)
+    lo, hi = case.vehicle.speed_range_kmh
+    for r in runs:
+        if not lo <= r.speed_kmh <= hi:
+            raise MeasurementError(f"{measurement.folder / r.run}: record {r.name}: mean speed {r.speed_kmh:.4g} km/h "
+                                   f"is outside the speed range {lo:g}-{hi:g} km/h of vehicle {case.vehicle.name}")
+    return runs, pieces
+
+
+def characterise_varying_speed(measurement: Measurement, runs: list[Record], models: dict,
+                               character: Characterisation, case: Case
+                               ) -> tuple[Characterisation, list[RunOrders]]:
+    """Speed dependence and wavelength from the distance domain
+    (:func:`~monorail_exu.diagnosis.order_character.characterise_in_distance`), and every
+    run's order spectra (for the report)."""
+    tracks, segments = [], {}
+    for i, r in enumerate(measurement.runs):
+        own = [rec for rec in runs if rec.run_index == i]
+        tracks.append(run_orders(measurement, i, own, models))
+        segments[r.name] = welch_grid(own[0].fs, len(r.time)).n_segments
+    return characterise_in_distance(character, tracks, segments, case.track.wavelength_band_m), tracks

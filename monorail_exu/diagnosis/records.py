@@ -207,3 +207,126 @@ def _as_role(record: Record, role: str) -> Record:
     from dataclasses import replace
 
     return replace(record, role=role)
+
+
+# --------------------------------------------------------------------------------------
+# runs at varying speed (the measurement format's column speed_kmh)
+# --------------------------------------------------------------------------------------
+#: A record is compared with the model at its mean speed when its speed stays within
+#: this fraction of that mean (docs/diagnosis-output.md, "Runs at varying speed").
+SPEED_TOLERANCE = 0.05
+
+
+def speed_samples_kmh(response: Response) -> np.ndarray | None:
+    """The per-sample speed of a run at varying speed, km/h (None at a constant speed)."""
+    v = getattr(response, "speed_samples_kmh", None)
+    return None if v is None else np.asarray(v, dtype=float)
+
+
+def has_varying_speed(measurement: Measurement) -> bool:
+    """Whether any run of the data set carries a per-sample speed."""
+    return any(speed_samples_kmh(r) is not None for r in measurement.runs)
+
+
+def within_tolerance(speed_kmh: np.ndarray, tolerance: float = SPEED_TOLERANCE) -> bool:
+    """Whether a speed stays within ``tolerance`` of its mean."""
+    m = float(np.mean(speed_kmh))
+    return bool(np.max(speed_kmh) <= (1 + tolerance) * m and np.min(speed_kmh) >= (1 - tolerance) * m)
+
+
+def speed_pieces(speed_kmh: np.ndarray, min_samples: int, tolerance: float = SPEED_TOLERANCE
+                 ) -> list[tuple[int, int]]:
+    """Consecutive sample ranges of a run, each within ``tolerance`` of its own mean speed.
+
+    Greedy from the start: a piece grows while its speed stays within the tolerance of
+    its running mean. A piece shorter than ``min_samples`` (one Welch segment) is grown
+    to that length (its speed then leaves the tolerance: a run accelerating faster than
+    ``2 tolerance v / T_segment``), and a last piece shorter than that joins the one
+    before.
+
+    Parameters
+    ----------
+    speed_kmh : ndarray, shape (n,)
+        Speed at every sample, km/h.
+    min_samples : int
+        Fewest samples of a piece.
+
+    Returns
+    -------
+    list of (int, int)
+        ``[i0, i1)`` of every piece, covering the run.
+    """
+    v = np.asarray(speed_kmh, dtype=float)
+    n = v.size
+    if within_tolerance(v, tolerance) or n < 2 * min_samples:
+        return [(0, n)]
+    out = []
+    i0 = 0
+    while i0 < n:
+        w = v[i0:]
+        mean = np.cumsum(w) / np.arange(1, w.size + 1)
+        ok = (np.maximum.accumulate(w) <= (1 + tolerance) * mean) & (np.minimum.accumulate(w) >= (1 - tolerance) * mean)
+        bad = np.flatnonzero(~ok)
+        length = w.size if bad.size == 0 else int(bad[0])
+        length = max(length, min_samples)
+        i1 = min(n, i0 + length)
+        if i1 - i0 < min_samples and out:
+            out[-1] = (out[-1][0], n)
+            break
+        out.append((i0, i1))
+        i0 = i1
+    return out
+
+
+def piece_record(run: Response, run_index: int, i0: int, i1: int, channels: list[str],
+                 global_channels: list[str], role: str = "run") -> Record:
+    """The record of samples ``[i0, i1)`` of a run at varying speed, at its own mean
+    speed, named ``run_profile.csv[t0:t1]`` (seconds); its start position is the run's
+    plus the distance travelled to ``i0``."""
+    from monorail_exu.analysis.spectra import travelled_distance
+
+    fs = float(run.sample_rate_hz)
+    v = speed_samples_kmh(run)
+    data = {ch: np.asarray(run.channels[ch][i0:i1], dtype=float) for ch in channels}
+    psd = np.array([measured_psd(data[ch], fs) for ch in channels])
+    x0 = run.metadata.get("start_position_m")
+    if x0 is not None:
+        x0 = float(x0) + float(travelled_distance(v[:i0 + 1] / 3.6, i0 + 1, fs)[-1])
+    name = slice_name(run.name, round(i0 / fs, 3), round(i1 / fs, 3))
+    return Record(name, run.name, run_index, float(np.mean(v[i0:i1])), fs, i0 / fs, list(channels), data,
+                  welch_grid(fs, i1 - i0), psd, x0, role,
+                  np.array([global_channels.index(c) for c in channels], dtype=int))
+
+
+def build_varying_speed_records(measurement: Measurement, channels_per_run: list[list[str]],
+                                global_channels: list[str]) -> tuple[list[Record], list[Record]]:
+    """Records of a data set whose runs carry a per-sample speed (see :func:`build_records`).
+
+    A run whose speed stays within :data:`SPEED_TOLERANCE` of its mean is one record at
+    its mean speed, as a constant-speed run. A run that leaves it is split into
+    consecutive pieces (:func:`speed_pieces`, each at least one Welch segment), and the
+    pieces take the run's place: each is a record at its own mean speed, for the gap map,
+    the fits and the hold-out gap. Fit and hold-out roles: by run as
+    :func:`split_roles` (a piece has its run's role); a single run that is split into
+    pieces alternates its pieces (the first fitted, the next held out, ...); a single run
+    within the tolerance is cut in two halves as at a constant speed.
+    """
+    fit, hold = split_roles(measurement)
+    nperseg = int(round(SEGMENT_S * measurement.runs[0].sample_rate_hz))
+    per_run = []
+    for i, r in enumerate(measurement.runs):
+        v = speed_samples_kmh(r)
+        ranges = [(0, len(r.time))] if v is None else speed_pieces(v, nperseg)
+        if len(ranges) == 1:
+            per_run.append([make_record(r, i, channels_per_run[i], global_channels,
+                                        start_position_m=r.metadata.get("start_position_m"))])
+        else:
+            per_run.append([piece_record(r, i, a, b, channels_per_run[i], global_channels) for a, b in ranges])
+    runs = [rec for recs in per_run for rec in recs]
+    if hold:
+        pieces = [_as_role(rec, "fit" if rec.run_index in fit else "holdout") for rec in runs]
+        return runs, pieces
+    if len(per_run[0]) > 1:
+        return runs, [_as_role(rec, ("fit", "holdout")[k % 2]) for k, rec in enumerate(runs)]
+    _, halves = build_records(measurement, channels_per_run, global_channels)
+    return runs, halves
