@@ -375,7 +375,9 @@ def diagnose(measurement, baseline=None, *, effects=EFFECTS, confirm: bool = Tru
     character = characterise(runs, models, peaks, {r.name: r.speed / lam_max for r in runs})
     tracks = []
     if has_varying_speed(measurement):
+        t1 = time.perf_counter()
         character, tracks = characterise_varying_speed(measurement, runs, models, character, case)
+        timing["order tracking"] = time.perf_counter() - t1
     timing["characterise"] = time.perf_counter() - t0
 
     # 3: explain

@@ -98,6 +98,41 @@ class RunOrders:
     time_model: dict = field(repr=False)
 
 
+def expected_spectra(records: list[Record], models: dict, order_per_m: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """A run's expected time and order PSD from the model PSD of its records (module docstring).
+
+    Parameters
+    ----------
+    records : list of Record
+        The run's records (the whole run, or its consecutive pieces).
+    models : dict of str to ndarray
+        Model PSD per record name on its band bins, (n_channels, n_band), (m/s^2)^2/Hz.
+    order_per_m : ndarray
+        Orders to evaluate, cycles/m.
+
+    Returns
+    -------
+    time_psd : ndarray, shape (n_channels, n_band)
+        ``sum_j tau_j S_j(f)``, (m/s^2)^2/Hz.
+    order_psd : ndarray, shape (n_channels, n_orders)
+        ``sum_j w_j v_j S_j(n v_j)``, (m/s^2)^2 per cycle/m; NaN where a piece's
+        frequency ``n v_j`` leaves the band.
+    """
+    tau = np.array([rec.duration_s for rec in records])
+    tau = tau / tau.sum()
+    vj = np.array([rec.speed for rec in records])
+    w = tau * vj / np.sum(tau * vj)
+    f_band = records[0].grid.band_hz
+    time_psd = sum(t * models[rec.name] for rec, t in zip(records, tau))
+    order_psd = np.zeros((time_psd.shape[0], order_per_m.size))
+    for rec, wj, vv in zip(records, w, vj):
+        f = order_per_m * vv
+        inside = (f >= f_band[0]) & (f <= f_band[-1])
+        S = np.array([np.interp(f, f_band, row) for row in models[rec.name]])
+        order_psd += np.where(inside[None, :], wj * vv * S, np.nan)
+    return time_psd, order_psd
+
+
 def run_orders(measurement: Measurement, run_index: int, records: list[Record], models: dict) -> RunOrders:
     """Order and time spectra of one run against the baseline's (module docstring).
 
@@ -112,27 +147,14 @@ def run_orders(measurement: Measurement, run_index: int, records: list[Record], 
     fs = float(r.sample_rate_hz)
     v = speed_samples_kmh(r)
     v = np.full(len(r.time), float(r.speed_kmh)) if v is None else v
-    tau = np.array([rec.duration_s for rec in records])
-    tau = tau / tau.sum()
-    vj = np.array([rec.speed for rec in records])
-    w = tau * vj / np.sum(tau * vj)
-    f_band = records[0].grid.band_hz
     channels = list(records[0].channels)
-    orders, order_model, time_psd, time_model = {}, {}, {}, {}
-    for c, ch in enumerate(channels):
-        spec = run_order_spectrum(r.channels[ch], fs, v / 3.6)
-        n = spec.order_per_m
-        expect = np.zeros(n.size)
-        for rec, wj, vv in zip(records, w, vj):
-            f = n * vv
-            inside = (f >= f_band[0]) & (f <= f_band[-1])
-            expect += np.where(inside, wj * vv * np.interp(f, f_band, models[rec.name][c]), np.nan)
-        orders[ch], order_model[ch] = spec, expect
-        grid_band = records[0].grid.band
-        time_psd[ch] = measured_psd(r.channels[ch], fs)[grid_band]
-        time_model[ch] = sum(t * models[rec.name][c] for rec, t in zip(records, tau))
-    return RunOrders(r.name, float(np.mean(v)), (float(np.min(v)), float(np.max(v))), channels,
-                     orders, order_model, f_band, time_psd, time_model)
+    orders = {ch: run_order_spectrum(r.channels[ch], fs, v / 3.6) for ch in channels}
+    t_model, o_model = expected_spectra(records, models, orders[channels[0]].order_per_m)
+    band = records[0].grid.band
+    return RunOrders(r.name, float(np.mean(v)), (float(np.min(v)), float(np.max(v))), channels, orders,
+                     {ch: o_model[c] for c, ch in enumerate(channels)}, records[0].grid.band_hz,
+                     {ch: measured_psd(r.channels[ch], fs)[band] for ch in channels},
+                     {ch: t_model[c] for c, ch in enumerate(channels)})
 
 
 def strongest_line(x: np.ndarray, measured: np.ndarray, model: np.ndarray, n_segments: int,

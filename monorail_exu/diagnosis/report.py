@@ -13,6 +13,8 @@ Figures (PNG, matplotlib without pyplot state):
   baseline's modes, a fitted bending mode);
 * ``stft.png``: STFT of the strongest channel in the run of the strongest peak;
 * ``spectra_<run>.png``: measured, baseline and fitted PSD of the strongest channels;
+* ``orders_<run>.png`` (runs with a speed column): the whole run's PSD in time beside its
+  order spectrum (:mod:`.report_orders`);
 * ``sperling.png``: Sperling index (GB 5599, vertical and lateral car-body channels)
   measured, and expected from the baseline and the fitted model.
 """
@@ -28,6 +30,7 @@ from monorail_exu.analysis.sperling import sperling_index
 from monorail_exu.diagnosis.characterise import band_energy
 from monorail_exu.diagnosis.gap import log_ratio_db
 from monorail_exu.diagnosis.records import Record
+from monorail_exu.diagnosis.report_orders import figure_orders, orders_text, records_by_run, write_piece_spectra
 from monorail_exu.files.atomic import atomic_write_text
 from monorail_exu.files.results import staged_folder
 from monorail_exu.files.tables import write_columns
@@ -71,7 +74,12 @@ def write_spectra(diagnosis, folder: Path) -> list[Path]:
     Welch bins of 0.5-20 Hz ((m/s^2)^2/Hz; the models include track scale and noise)."""
     folder.mkdir(parents=True, exist_ok=True)
     paths = []
+    split = {run: recs for run, recs in records_by_run(diagnosis).items() if len(recs) > 1}
+    for run, recs in split.items():
+        paths += write_piece_spectra(diagnosis, run, recs, folder)
     for r in diagnosis.runs:
+        if r.run in split:
+            continue
         base = diagnosis.model_spectra(r, "none")
         fitted = diagnosis.model_spectra(r)
         f = r.grid.band_hz
@@ -392,7 +400,10 @@ def write_report(diagnosis, folder: Path) -> Path:
         figs["stft"] = _save(fig, folder / "stft.png")
     spectra = []
     for r in sorted(diagnosis.runs, key=lambda r: r.speed_kmh):
-        spectra.append(_save(figure_spectra(diagnosis, r), folder / f"spectra_{Path(r.run).stem}.png"))
+        stem = Path(r.run).stem if r.name == r.run else f"{Path(r.run).stem}_{r.t0_s:g}s"
+        spectra.append(_save(figure_spectra(diagnosis, r), folder / f"spectra_{stem}.png"))
+    order_figures = [_save(figure_orders(diagnosis, t, _spectra_channels(diagnosis, diagnosis.runs[0])),
+                           folder / f"orders_{Path(t.run).stem}.png") for t in diagnosis.orders]
     rows = sperling_table(diagnosis)
     fig = figure_sperling(rows)
     if fig is not None:
@@ -460,6 +471,8 @@ def write_report(diagnosis, folder: Path) -> Path:
         lines.append("| - | - | - | - | no significant peak |")
     if "stft" in figs:
         lines += ["", f"![STFT]({figs['stft']})"]
+    if diagnosis.orders:
+        lines += [""] + orders_text(diagnosis, order_figures)
     lines += ["", "## Hypotheses", "",
               "Every effect fitted on the fit records, scored on the hold-out records "
               "(score = 1 - gap_after / before, clipped to [0, 1]).", "",
