@@ -448,8 +448,10 @@ def synthesize(effect: str, parameters: dict | None = None, speeds_kmh=(40, 50, 
                                      *plan.noise_key[1:])
                     x = x + sigma * noise_rng.standard_normal(n)
                 chans[name] = x
+            metadata = dict(r.metadata)
+            per_sample = metadata.pop("speed_kmh", None) if profile is not None else None
             responses.append(Response(r.time, chans, r.speed_kmh, source="simulation", name=r.name,
-                                      metadata=dict(r.metadata)))
+                                      metadata=metadata, speed_samples_kmh=per_sample))
             runs_truth.append({"file": r.name, "speed_kmh": float(r.speed_kmh),
                                "start_position_m": float(r.metadata["start_position_m"]),
                                "rolling_circumference_m": dict(zip(driving, r.metadata["rolling_circumferences_m"]))})

@@ -30,13 +30,13 @@ def test_ramp_braking_and_wander_write_their_speed(tmp_path):
     assert names == ["run_ramp_30-60kmh.csv", "run_braking_60-40kmh.csv", "run_wander_60kmh.csv"]
     ramp, braking, wander = m.runs
     t = ramp.time
-    np.testing.assert_allclose(ramp.metadata["speed_kmh"], 30 + 3 * t, rtol=0, atol=1e-6)   # 30 -> 60 in 10 s
-    np.testing.assert_allclose(braking.metadata["speed_kmh"], 60 - 2 * t, rtol=0, atol=1e-6)
-    w = wander.metadata["speed_kmh"]
+    np.testing.assert_allclose(ramp.speed_samples_kmh, 30 + 3 * t, rtol=0, atol=1e-6)   # 30 -> 60 in 10 s
+    np.testing.assert_allclose(braking.speed_samples_kmh, 60 - 2 * t, rtol=0, atol=1e-6)
+    w = wander.speed_samples_kmh
     assert np.max(np.abs(w / 60 - 1)) == pytest.approx(WANDER_SHARE, abs=1e-9)       # the peak is 5 %, exactly
     assert np.std(np.diff(w)) > 0 and np.min(w) > 55
     for r in m.runs:      # the manifest speed is the column's mean
-        assert r.speed_kmh == pytest.approx(float(np.mean(r.metadata["speed_kmh"])), rel=1e-9)
+        assert r.speed_kmh == pytest.approx(float(np.mean(r.speed_samples_kmh)), rel=1e-9)
     assert ramp.speed_kmh == pytest.approx(45.0, rel=1e-3)
     truth = result.truth["runs"]
     assert [e["speed"] for e in truth] == ["ramp", "braking", "wander"]
@@ -51,7 +51,7 @@ def test_ramp_braking_and_wander_write_their_speed(tmp_path):
 def test_the_wander_follows_the_seed():
     a, b, c = (synthesize("none", None, speeds_kmh=["wander:50"], duration_s=10.0, base_case=short_base(),
                           seed=s, noise_density=0.0, scatter=0.0, track_scale=0.0) for s in (1, 1, 2))
-    wa, wb, wc = (r.responses[0].metadata["speed_kmh"] for r in (a, b, c))
+    wa, wb, wc = (r.responses[0].speed_samples_kmh for r in (a, b, c))
     assert np.array_equal(wa, wb) and not np.allclose(wa, wc)
 
 
@@ -78,6 +78,6 @@ def test_cli_takes_runs_at_varying_speed(tmp_path):
     assert args.func(args) == 0
     m = read_measurement(tmp_path / "d")
     assert [r.name for r in m.runs] == ["run_40kmh.csv", "run_braking_70-50kmh.csv"]
-    assert "speed_kmh" not in m.runs[0].metadata and m.runs[1].speed_kmh == pytest.approx(60.0, rel=1e-3)
+    assert m.runs[0].speed_samples_kmh is None and m.runs[1].speed_kmh == pytest.approx(60.0, rel=1e-3)
     header = (tmp_path / "d" / "run_braking_70-50kmh.csv").read_text().split("\n", 1)[0]
     assert header.endswith(",speed_kmh")
