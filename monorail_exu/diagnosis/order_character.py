@@ -41,7 +41,7 @@ from monorail_exu.diagnosis.characterise import MATCH_TOLERANCE, Characterisatio
 from monorail_exu.diagnosis.gap import excess_threshold_db, log_ratio_db
 from monorail_exu.diagnosis.locate import NARROW_BINS, NARROW_DROP_DB, Peak
 from monorail_exu.diagnosis.orders import OrderSpectrum, run_order_spectrum
-from monorail_exu.diagnosis.records import Record, speed_samples_kmh
+from monorail_exu.diagnosis.records import Record, channels_without_own_acceleration, speed_samples_kmh
 from monorail_exu.diagnosis.spectra import measured_psd
 from monorail_exu.files.measurement import Measurement
 
@@ -148,12 +148,13 @@ def run_orders(measurement: Measurement, run_index: int, records: list[Record], 
     v = speed_samples_kmh(r)
     v = np.full(len(r.time), float(r.speed_kmh)) if v is None else v
     channels = list(records[0].channels)
-    orders = {ch: run_order_spectrum(r.channels[ch], fs, v / 3.6) for ch in channels}
+    data = channels_without_own_acceleration(r, channels)
+    orders = {ch: run_order_spectrum(data[ch], fs, v / 3.6) for ch in channels}
     t_model, o_model = expected_spectra(records, models, orders[channels[0]].order_per_m)
     band = records[0].grid.band
     return RunOrders(r.name, float(np.mean(v)), (float(np.min(v)), float(np.max(v))), channels, orders,
                      {ch: o_model[c] for c, ch in enumerate(channels)}, records[0].grid.band_hz,
-                     {ch: measured_psd(r.channels[ch], fs)[band] for ch in channels},
+                     {ch: measured_psd(data[ch], fs)[band] for ch in channels},
                      {ch: t_model[c] for c, ch in enumerate(channels)})
 
 

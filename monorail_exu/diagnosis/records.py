@@ -228,6 +228,37 @@ def has_varying_speed(measurement: Measurement) -> bool:
     return any(speed_samples_kmh(r) is not None for r in measurement.runs)
 
 
+#: The run's own acceleration is removed from its longitudinal channels below this, Hz.
+OWN_ACCELERATION_CUTOFF_HZ = 0.5
+
+
+def channels_without_own_acceleration(run: Response, channels: list[str]) -> dict[str, np.ndarray]:
+    """A run's channels with its own longitudinal acceleration removed below the band.
+
+    A longitudinal accelerometer of a car that changes speed reads the acceleration
+    ``dv/dt`` of the whole vehicle (a signal no track model holds); below the band the
+    bodies follow it quasi-statically, and its Welch leakage would swamp the band's lowest
+    bins. ``dv/dt`` from the per-sample speed (central differences), low-passed at
+    :data:`OWN_ACCELERATION_CUTOFF_HZ` (4th-order Butterworth, zero phase: the speed
+    sensor's noise stays out of the band), is subtracted from every ``*_x`` channel. A
+    run at constant speed is returned unchanged.
+    """
+    from scipy import signal
+
+    v = speed_samples_kmh(run)
+    out = {ch: np.asarray(run.channels[ch], dtype=float) for ch in channels}
+    if v is None:
+        return out
+    fs = float(run.sample_rate_hz)
+    a = np.gradient(v / 3.6) * fs
+    sos = signal.butter(4, OWN_ACCELERATION_CUTOFF_HZ, fs=fs, output="sos")
+    a = signal.sosfiltfilt(sos, a)
+    for ch in channels:
+        if ch.endswith("_x"):
+            out[ch] = out[ch] - a
+    return out
+
+
 def within_tolerance(speed_kmh: np.ndarray, tolerance: float = SPEED_TOLERANCE) -> bool:
     """Whether a speed stays within ``tolerance`` of its mean."""
     m = float(np.mean(speed_kmh))
@@ -238,8 +269,8 @@ def speed_pieces(speed_kmh: np.ndarray, min_samples: int, tolerance: float = SPE
                  ) -> list[tuple[int, int]]:
     """Consecutive sample ranges of a run, each within ``tolerance`` of its own mean speed.
 
-    Greedy from the start: a piece grows while its speed stays within the tolerance of
-    its running mean. A piece shorter than ``min_samples`` (one Welch segment) is grown
+    Greedy from the start: each piece is the longest stretch from its first sample whose
+    speed stays within the tolerance of its own mean. A piece shorter than ``min_samples`` (one Welch segment) is grown
     to that length (its speed then leaves the tolerance: a run accelerating faster than
     ``2 tolerance v / T_segment``), and a last piece shorter than that joins the one
     before.
@@ -266,9 +297,7 @@ def speed_pieces(speed_kmh: np.ndarray, min_samples: int, tolerance: float = SPE
         w = v[i0:]
         mean = np.cumsum(w) / np.arange(1, w.size + 1)
         ok = (np.maximum.accumulate(w) <= (1 + tolerance) * mean) & (np.minimum.accumulate(w) >= (1 - tolerance) * mean)
-        bad = np.flatnonzero(~ok)
-        length = w.size if bad.size == 0 else int(bad[0])
-        length = max(length, min_samples)
+        length = max(int(np.flatnonzero(ok)[-1]) + 1, min_samples)
         i1 = min(n, i0 + length)
         if i1 - i0 < min_samples and out:
             out[-1] = (out[-1][0], n)
@@ -279,22 +308,25 @@ def speed_pieces(speed_kmh: np.ndarray, min_samples: int, tolerance: float = SPE
 
 
 def piece_record(run: Response, run_index: int, i0: int, i1: int, channels: list[str],
-                 global_channels: list[str], role: str = "run") -> Record:
+                 global_channels: list[str], role: str = "run", name: str | None = None) -> Record:
     """The record of samples ``[i0, i1)`` of a run at varying speed, at its own mean
-    speed, named ``run_profile.csv[t0:t1]`` (seconds); its start position is the run's
-    plus the distance travelled to ``i0``."""
+    speed, named ``run_profile.csv[t0:t1]`` (seconds) unless ``name`` is given; its start
+    position is the run's plus the distance travelled to ``i0``, its Welch grid carries its
+    speed distribution (:func:`~.spectra.welch_grid`)."""
     from monorail_exu.analysis.spectra import travelled_distance
 
     fs = float(run.sample_rate_hz)
     v = speed_samples_kmh(run)
-    data = {ch: np.asarray(run.channels[ch][i0:i1], dtype=float) for ch in channels}
+    whole = channels_without_own_acceleration(run, channels)
+    data = {ch: whole[ch][i0:i1] for ch in channels}
     psd = np.array([measured_psd(data[ch], fs) for ch in channels])
     x0 = run.metadata.get("start_position_m")
     if x0 is not None:
-        x0 = float(x0) + float(travelled_distance(v[:i0 + 1] / 3.6, i0 + 1, fs)[-1])
-    name = slice_name(run.name, round(i0 / fs, 3), round(i1 / fs, 3))
+        x0 = float(x0) + (float(travelled_distance(v[:i0 + 1] / 3.6, i0 + 1, fs)[-1]) if i0 > 0 else 0.0)
+    if name is None:
+        name = slice_name(run.name, round(i0 / fs, 3), round(i1 / fs, 3))
     return Record(name, run.name, run_index, float(np.mean(v[i0:i1])), fs, i0 / fs, list(channels), data,
-                  welch_grid(fs, i1 - i0), psd, x0, role,
+                  welch_grid(fs, i1 - i0, v[i0:i1]), psd, x0, role,
                   np.array([global_channels.index(c) for c in channels], dtype=int))
 
 
@@ -303,23 +335,28 @@ def build_varying_speed_records(measurement: Measurement, channels_per_run: list
     """Records of a data set whose runs carry a per-sample speed (see :func:`build_records`).
 
     A run whose speed stays within :data:`SPEED_TOLERANCE` of its mean is one record at
-    its mean speed, as a constant-speed run. A run that leaves it is split into
-    consecutive pieces (:func:`speed_pieces`, each at least one Welch segment), and the
-    pieces take the run's place: each is a record at its own mean speed, for the gap map,
-    the fits and the hold-out gap. Fit and hold-out roles: by run as
-    :func:`split_roles` (a piece has its run's role); a single run that is split into
-    pieces alternates its pieces (the first fitted, the next held out, ...); a single run
-    within the tolerance is cut in two halves as at a constant speed.
+    its mean speed. A run that leaves it is split into consecutive pieces
+    (:func:`speed_pieces`, each at least one Welch segment), and the pieces take the
+    run's place: each is a record at its own mean speed, for the gap map, the fits and
+    the hold-out gap. Every such record carries its speed distribution, which smears the
+    model's speed-proportional lines as the Welch estimate sees them
+    (:func:`~.spectra.speed_ratio_quantiles`). Fit and hold-out roles: by run as
+    :func:`split_roles` (a piece has its run's role); a single run split into pieces
+    alternates its pieces (the first fitted, the next held out, ...); a single run within
+    the tolerance is cut in two halves as at a constant speed. Runs without a speed
+    column are recorded as by :func:`build_records`.
     """
     fit, hold = split_roles(measurement)
-    nperseg = int(round(SEGMENT_S * measurement.runs[0].sample_rate_hz))
     per_run = []
     for i, r in enumerate(measurement.runs):
         v = speed_samples_kmh(r)
-        ranges = [(0, len(r.time))] if v is None else speed_pieces(v, nperseg)
+        x0 = r.metadata.get("start_position_m")
+        if v is None:
+            per_run.append([make_record(r, i, channels_per_run[i], global_channels, start_position_m=x0)])
+            continue
+        ranges = speed_pieces(v, int(round(SEGMENT_S * r.sample_rate_hz)))
         if len(ranges) == 1:
-            per_run.append([make_record(r, i, channels_per_run[i], global_channels,
-                                        start_position_m=r.metadata.get("start_position_m"))])
+            per_run.append([piece_record(r, i, 0, len(r.time), channels_per_run[i], global_channels, name=r.name)])
         else:
             per_run.append([piece_record(r, i, a, b, channels_per_run[i], global_channels) for a, b in ranges])
     runs = [rec for recs in per_run for rec in recs]
@@ -328,5 +365,11 @@ def build_varying_speed_records(measurement: Measurement, channels_per_run: list
         return runs, pieces
     if len(per_run[0]) > 1:
         return runs, [_as_role(rec, ("fit", "holdout")[k % 2]) for k, rec in enumerate(runs)]
-    _, halves = build_records(measurement, channels_per_run, global_channels)
-    return runs, halves
+    r = measurement.runs[0]
+    if speed_samples_kmh(r) is None:
+        return runs, build_records(measurement, channels_per_run, global_channels)[1]
+    fs = r.sample_rate_hz
+    half = int(round(np.floor(len(r.time) / fs / 2 * 10) / 10 * fs))
+    return runs, [piece_record(r, 0, a, b, channels_per_run[0], global_channels, role,
+                               slice_name(r.name, a / fs, b / fs))
+                  for a, b, role in ((0, half, "fit"), (half, 2 * half, "holdout"))]

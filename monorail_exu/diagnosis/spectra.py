@@ -59,6 +59,10 @@ class WelchGrid:
         Number K of averaged segments.
     frequency_hz : ndarray
         Every one-sided Welch frequency ``k fs / nperseg``, Hz.
+    speed_ratios : ndarray or None
+        A record at varying speed: equally weighted quantiles of its speed over its mean,
+        ``v / v_mean``, as the Welch estimate weights the samples
+        (:func:`speed_ratio_quantiles`); None at a constant speed.
     """
 
     fs: float
@@ -67,6 +71,7 @@ class WelchGrid:
     noverlap: int
     n_segments: int
     frequency_hz: np.ndarray = field(repr=False)
+    speed_ratios: np.ndarray | None = field(default=None, repr=False, compare=False)
 
     @property
     def df(self) -> float:
@@ -91,13 +96,44 @@ class WelchGrid:
         return (f > BAND_HZ[1] + 1e-9) & (f <= 0.8 * self.fs / 2)
 
 
-def welch_grid(fs: float, n_samples: int) -> WelchGrid:
-    """The :class:`WelchGrid` of a record of ``n_samples`` at ``fs`` (4 s, 50 %)."""
+def welch_grid(fs: float, n_samples: int, speed=None) -> WelchGrid:
+    """The :class:`WelchGrid` of a record of ``n_samples`` at ``fs`` (4 s, 50 %); with
+    ``speed`` (per sample, any unit) that of a record at varying speed."""
     nperseg = int(round(SEGMENT_S * fs))
     noverlap = min(int(round(OVERLAP * nperseg)), nperseg - 1)
     k = welch_segment_count(int(n_samples), fs, SEGMENT_S, OVERLAP)
+    ratios = None if speed is None else speed_ratio_quantiles(np.asarray(speed, dtype=float), nperseg, noverlap, k)
     return WelchGrid(float(fs), int(n_samples), nperseg, noverlap, k,
-                     np.fft.rfftfreq(nperseg, 1.0 / fs))
+                     np.fft.rfftfreq(nperseg, 1.0 / fs), ratios)
+
+
+#: Quantiles of a record's speed distribution (:func:`speed_ratio_quantiles`).
+SPEED_QUANTILES = 16
+
+
+def speed_ratio_quantiles(speed: np.ndarray, nperseg: int, noverlap: int, n_segments: int,
+                          count: int = SPEED_QUANTILES) -> np.ndarray:
+    """Equally weighted quantiles of ``v / v_mean`` as the Welch estimate weights the samples.
+
+    A line whose frequency follows the speed, ``f0 v(t) / v_mean``, and changes slowly
+    within a segment puts into segment k's periodogram the kernel at its instantaneous
+    frequency weighted by the squared window (the stationary-phase view of a slow chirp;
+    Boashash, *Proc. IEEE* 80 (1992) 520-538, instantaneous frequency). The Welch average
+    weights sample t by ``sum_k w_k(t)^2``; the returned ratios are the mid-quantiles
+    ``(m + 1/2) / count`` of that distribution, so a line's expected Welch PSD is the
+    mean of the kernel over ``f0 rho_m`` (:func:`line_kernel`).
+    """
+    v = np.asarray(speed, dtype=float)
+    w = np.zeros(v.size)
+    win = 0.5 - 0.5 * np.cos(2 * np.pi * np.arange(nperseg) / nperseg)
+    step = nperseg - noverlap
+    for k in range(n_segments):
+        w[k * step:k * step + nperseg] += win * win
+    rho = v / np.mean(v)
+    order = np.argsort(rho)
+    cum = np.cumsum(w[order])
+    levels = (np.arange(count) + 0.5) / count * cum[-1]
+    return rho[order][np.minimum(np.searchsorted(cum, levels), v.size - 1)]
 
 
 def measured_psd(x: np.ndarray, fs: float) -> np.ndarray:
@@ -227,8 +263,28 @@ def _kernel_lookup(offset_hz: np.ndarray, grid: WelchGrid) -> np.ndarray:
 def line_kernel(bins_hz: np.ndarray, line_hz: np.ndarray, grid: WelchGrid) -> np.ndarray:
     """``K(f_k - f_j) + K(f_k + f_j)`` for bins k and lines j, 1/Hz, shape (n_bins, n_lines).
 
-    Tabulated :func:`hann_kernel` (see :data:`KERNEL_LINE_BINS`).
+    Tabulated :func:`hann_kernel` (see :data:`KERNEL_LINE_BINS`). Every line of the
+    catalogue is proportional to the speed (wheel orders, span harmonics); for a record
+    at varying speed (``grid.speed_ratios``) the line at ``f_j`` (at the record's mean
+    speed) is the mean of the kernel over ``f_j rho_m`` (:func:`speed_ratio_quantiles`).
     """
     line_hz = np.asarray(line_hz, dtype=float)
-    return (_kernel_lookup(bins_hz[:, None] - line_hz[None, :], grid)
-            + _kernel_lookup(bins_hz[:, None] + line_hz[None, :], grid))
+    if grid.speed_ratios is None or line_hz.size == 0:
+        return (_kernel_lookup(bins_hz[:, None] - line_hz[None, :], grid)
+                + _kernel_lookup(bins_hz[:, None] + line_hz[None, :], grid))
+    rho = _speed_points(grid, float(np.max(np.minimum(line_hz, bins_hz[-1] + KERNEL_HALF_WIDTH_HZ))))
+    f = line_hz[None, :] * rho[:, None]                                     # (n_rho, n_lines)
+    out = (_kernel_lookup(bins_hz[:, None, None] - f[None], grid)
+           + _kernel_lookup(bins_hz[:, None, None] + f[None], grid))
+    return out.mean(axis=1)
+
+
+def _speed_points(grid: WelchGrid, f_max: float) -> np.ndarray:
+    """The speed ratios a line up to ``f_max`` needs: the quantiles merged in equal groups
+    (a power of two of them) so that neighbouring points lie at most a quarter bin apart."""
+    rho = grid.speed_ratios
+    spread = f_max * float(rho[-1] - rho[0])
+    m = 1
+    while m < rho.size and spread / m > 0.25 * grid.df:
+        m *= 2
+    return rho.reshape(m, -1).mean(axis=1)
