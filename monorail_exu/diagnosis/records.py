@@ -336,7 +336,9 @@ def build_varying_speed_records(measurement: Measurement, channels_per_run: list
 
     A run whose speed stays within :data:`SPEED_TOLERANCE` of its mean is one record at
     its mean speed. A run that leaves it is split into consecutive pieces
-    (:func:`speed_pieces`, each at least one Welch segment), and the pieces take the
+    (:func:`speed_pieces`, each at least :func:`min_duration_s` long, the shortest record
+    of the diagnosis: with fewer Welch segments the metric's variance correction no
+    longer holds), and the pieces take the
     run's place: each is a record at its own mean speed, for the gap map, the fits and
     the hold-out gap. Every such record carries its speed distribution, which smears the
     model's speed-proportional lines as the Welch estimate sees them
@@ -354,7 +356,7 @@ def build_varying_speed_records(measurement: Measurement, channels_per_run: list
         if v is None:
             per_run.append([make_record(r, i, channels_per_run[i], global_channels, start_position_m=x0)])
             continue
-        ranges = speed_pieces(v, int(round(SEGMENT_S * r.sample_rate_hz)))
+        ranges = speed_pieces(v, int(round(min_duration_s() * r.sample_rate_hz)))
         if len(ranges) == 1:
             per_run.append([piece_record(r, i, 0, len(r.time), channels_per_run[i], global_channels, name=r.name)])
         else:
