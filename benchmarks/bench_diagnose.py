@@ -6,13 +6,24 @@ counted), then times ``diagnose`` on it (target: under 2 minutes on 2 cores) and
 the time per step and a cProfile summary of the slowest functions.
 
     python benchmarks/bench_diagnose.py [--duration 60] [--effect wheel_oor] [--no-confirm]
+
+``--varying-speed`` instead times ``diagnose`` on 4 runs at varying speed against the same
+at constant speed (the same effect, seed and record length), alternating the two
+``--repeat`` times in one process, and prints the ratio of the medians (target: within
+3x; ``--json FILE`` writes the figures). ``--profile wander`` (default) holds 40/50/60/70
+km/h roughly (+-5 %: ``wander:40,...``); ``--profile ramp`` accelerates and brakes
+(``ramp:30-45, ramp:40-55, braking:65-50, braking:75-60``) against the runs' mean speeds.
+
+    python benchmarks/bench_diagnose.py --varying-speed [--profile wander|ramp] [--repeat 3] [--json out.json]
 """
 from __future__ import annotations
 
 import argparse
 import cProfile
 import io
+import json
 import pstats
+import statistics
 import tempfile
 import time
 from pathlib import Path
@@ -32,13 +43,67 @@ PARAMETERS = {
 }
 
 
+#: The runs of ``--varying-speed`` (synth's --speeds items) and their constant-speed twins.
+PROFILES = {
+    "wander": (["wander:40", "wander:50", "wander:60", "wander:70"], [40.0, 50.0, 60.0, 70.0]),
+    "ramp": (["ramp:30-45", "ramp:40-55", "braking:65-50", "braking:75-60"], [37.5, 47.5, 57.5, 67.5]),
+}
+
+
+def varying_against_constant(args) -> None:
+    """``diagnose`` at varying speed against constant speed, alternating, one process."""
+    varying, constant = PROFILES[args.profile]
+    times = {"varying": [], "constant": []}
+    verdicts = {}
+    with tempfile.TemporaryDirectory() as tmp:
+        sets = {}
+        for kind, speeds in (("varying", varying), ("constant", constant)):
+            folder = Path(tmp) / kind
+            synthesize(args.effect, PARAMETERS[args.effect], speeds, folder, duration_s=args.duration, seed=5)
+            sets[kind] = read_measurement(folder)
+        for _ in range(args.repeat):
+            for kind in ("constant", "varying"):
+                t0 = time.perf_counter()
+                d = diagnose(sets[kind], confirm=not args.no_confirm)
+                times[kind].append(time.perf_counter() - t0)
+                verdicts[kind] = (d.verdict.effect, d.verdict.fit.parameters, round(d.ratio, 4), dict(d.timing_s))
+    med = {k: statistics.median(v) for k, v in times.items()}
+    ratio = med["varying"] / med["constant"]
+    print(f"diagnose, {len(varying)} runs of {args.duration:g} s, effect {args.effect}, "
+          f"{args.repeat} alternating repeats")
+    for kind, speeds in (("constant", constant), ("varying", varying)):
+        print(f"  {kind:<9s} {', '.join(str(v) for v in speeds)}: median {med[kind]:.1f} s "
+              f"(runs {', '.join(f'{x:.1f}' for x in times[kind])}); verdict {verdicts[kind][0]} "
+              f"{verdicts[kind][1]}, hold-out ratio {verdicts[kind][2]}")
+    print(f"ratio varying / constant: {ratio:.2f} (target <= 3){'' if ratio <= 3 else '  -- OVER TARGET'}")
+    for kind in ("constant", "varying"):
+        print(f"time per step, {kind}:")
+        for k, v in verdicts[kind][3].items():
+            print(f"  {k:<32s} {v:7.2f} s")
+    if args.json:
+        Path(args.json).write_text(json.dumps({
+            "profile": args.profile, "effect": args.effect, "duration_s": args.duration, "repeat": args.repeat,
+            "varying_runs": varying, "constant_kmh": constant, "seconds": times, "median_s": med,
+            "ratio": ratio, "verdicts": {k: {"effect": v[0], "parameters": v[1], "holdout_ratio": v[2],
+                                              "timing_s": v[3]} for k, v in verdicts.items()}},
+            indent=2, default=float) + "\n")
+
+
 def main() -> None:
     p = argparse.ArgumentParser()
     p.add_argument("--duration", type=float, default=60.0, help="record length per run, s")
     p.add_argument("--effect", default="wheel_oor", choices=sorted(PARAMETERS))
     p.add_argument("--no-confirm", action="store_true", help="skip the time-domain confirmation")
     p.add_argument("--top", type=int, default=15, help="rows of the profile summary")
+    p.add_argument("--varying-speed", action="store_true",
+                   help="time 4 runs at varying speed against 4 at constant speed (ratio)")
+    p.add_argument("--profile", default="wander", choices=sorted(PROFILES), help="runs of --varying-speed")
+    p.add_argument("--repeat", type=int, default=3, help="alternating repeats of --varying-speed")
+    p.add_argument("--json", help="write the --varying-speed figures to this file")
     args = p.parse_args()
+    if args.varying_speed:
+        varying_against_constant(args)
+        return
     speeds = (40.0, 50.0, 60.0, 70.0)
     with tempfile.TemporaryDirectory() as tmp:
         folder = Path(tmp) / "dataset"

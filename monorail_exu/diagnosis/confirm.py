@@ -33,7 +33,7 @@ from monorail_exu.diagnosis.effects import beam_span, local_defect, wheel
 from monorail_exu.diagnosis.gap import gap_db
 from monorail_exu.diagnosis.lines import BOGIES, pattern_vectors
 from monorail_exu.diagnosis.locate import Nuisance
-from monorail_exu.diagnosis.records import Record
+from monorail_exu.diagnosis.records import Record, own_acceleration
 from monorail_exu.diagnosis.spectra import measured_psd
 from monorail_exu.simulation.run import simulate_run
 
@@ -83,7 +83,10 @@ def _effect_case(diagnosis, fit, record: Record) -> Case:
     elif fit.effect == "beam_span":
         changes = beam_span.changes(bare, d["span_m"], d["amplitude_m"] * 1e3)
     else:
-        x0 = record.position_origin_m - record.t0_s * record.speed - record.speed * RUN_IN_S
+        if record.speed_samples_kmh is not None:     # simulated from the record's own start
+            x0 = record.position_origin_m - float(record.speed_samples_kmh[0]) / 3.6 * RUN_IN_S
+        else:
+            x0 = record.position_origin_m - record.t0_s * record.speed - record.speed * RUN_IN_S
         changes = local_defect.changes(bare, d["position_m"], d["depth_m"] * 1e3, d["length_m"])
         changes["track.start_position_m"] = float(x0)
     return bare.with_overrides(changes)
@@ -95,18 +98,45 @@ def _run_changes(record: Record, duration_s: float) -> dict:
             "run.sample_rate_hz": float(record.fs), "run.run_in_s": RUN_IN_S, "solver.step_s": step}
 
 
+#: Spacing of the points of a record's own speed as a simulated ``run.speed_profile``, s.
+PROFILE_POINT_S = 0.25
+
+
+def _profile_changes(record: Record) -> dict:
+    """A record at varying speed simulated from its own start along its own speed: the
+    points of ``run.speed_profile`` every :data:`PROFILE_POINT_S` (and at its end)."""
+    v = record.speed_samples_kmh
+    k = np.arange(0, v.size, max(1, int(round(PROFILE_POINT_S * record.fs))))
+    points = [[float(i / record.fs), float(v[i])] for i in k] + [[v.size / record.fs, float(v[-1])]]
+    return {"run.speeds_kmh": None, "run.speed_profile": points, "run.duration_s": v.size / record.fs,
+            "run.sample_rate_hz": float(record.fs), "run.run_in_s": RUN_IN_S,
+            "solver.step_s": min(0.002, 1.0 / record.fs)}
+
+
 def _simulated_psd(case: Case, record: Record) -> np.ndarray:
-    """Welch PSD (band bins) of a simulation matching a record's speed, rate and slice."""
+    """Welch PSD (band bins) of a simulation matching a record's speed, rate and slice (a
+    record at varying speed: its own speed, from its own start)."""
+    if record.speed_samples_kmh is not None:
+        r = simulate_run(case.with_overrides(_profile_changes(record)), None).response
+        return _band_psd(r, record, 0)
     t1 = record.t0_s + record.duration_s
     c = case.with_overrides(_run_changes(record, t1))
     r = simulate_run(c, record.speed_kmh).response
-    i0 = int(round(record.t0_s * record.fs))
+    return _band_psd(r, record, int(round(record.t0_s * record.fs)))
+
+
+def _band_psd(r, record: Record, i0: int) -> np.ndarray:
+    """A simulated record's Welch PSD on the band bins, treated as the measured record is
+    (its own acceleration removed from the longitudinal channels at varying speed)."""
     n = record.grid.n_samples
+    a = None if record.speed_samples_kmh is None else own_acceleration(record.speed_samples_kmh, record.fs)
     out = []
     for ch in record.channels:
         x = np.asarray(r.channels[ch])[i0:i0 + n]
         if x.size < n:
             x = np.concatenate([x, np.zeros(n - x.size)])
+        if a is not None and ch.endswith("_x"):
+            x = x - a
         out.append(measured_psd(x, record.fs)[record.grid.band])
     return np.array(out)
 
@@ -136,6 +166,9 @@ def confirm_in_time_domain(diagnosis) -> dict:
             items_td.append((r.band_psd, base + det, r.n_segments))
             items_lin.append((r.band_psd, fit.model(bank, r), r.n_segments))
         return {"method": "deterministic part simulated with simulate_run on a smooth track at every hold-out "
+                          "record (at varying speed along the record's own speed); linear random part and "
+                          "noise floor kept" if any(r.speed_samples_kmh is not None for r in holdout) else
+                          "deterministic part simulated with simulate_run on a smooth track at every hold-out "
                           "record; linear random part and noise floor kept",
                 "simulations": len(holdout),
                 "gap_after_linear": round(gap_db(items_lin), 4),

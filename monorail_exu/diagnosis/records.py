@@ -60,6 +60,9 @@ class Record:
         manifest gives none: positions then count from the start of the run).
     role : str
         ``run``, ``fit`` or ``holdout``.
+    speed_samples_kmh : ndarray or None
+        A record of a run at varying speed: its speed at every sample, km/h (None at a
+        constant speed).
     """
 
     name: str
@@ -75,6 +78,7 @@ class Record:
     start_position_m: float | None = None
     role: str = "run"
     channel_index: np.ndarray = field(default=None, repr=False)
+    speed_samples_kmh: np.ndarray | None = field(default=None, repr=False)
 
     @property
     def speed(self) -> float:
@@ -232,27 +236,31 @@ def has_varying_speed(measurement: Measurement) -> bool:
 OWN_ACCELERATION_CUTOFF_HZ = 0.5
 
 
+def own_acceleration(speed_kmh: np.ndarray, fs: float) -> np.ndarray:
+    """The vehicle's own acceleration below the band, m/s^2: ``dv/dt`` of a per-sample
+    speed (central differences) low-passed at :data:`OWN_ACCELERATION_CUTOFF_HZ`
+    (4th-order Butterworth, zero phase, so that a speed sensor's noise stays out of the
+    band)."""
+    from scipy import signal
+
+    a = np.gradient(np.asarray(speed_kmh, dtype=float) / 3.6) * fs
+    return signal.sosfiltfilt(signal.butter(4, OWN_ACCELERATION_CUTOFF_HZ, fs=fs, output="sos"), a)
+
+
 def channels_without_own_acceleration(run: Response, channels: list[str]) -> dict[str, np.ndarray]:
     """A run's channels with its own longitudinal acceleration removed below the band.
 
     A longitudinal accelerometer of a car that changes speed reads the acceleration
     ``dv/dt`` of the whole vehicle (a signal no track model holds); below the band the
     bodies follow it quasi-statically, and its Welch leakage would swamp the band's lowest
-    bins. ``dv/dt`` from the per-sample speed (central differences), low-passed at
-    :data:`OWN_ACCELERATION_CUTOFF_HZ` (4th-order Butterworth, zero phase: the speed
-    sensor's noise stays out of the band), is subtracted from every ``*_x`` channel. A
-    run at constant speed is returned unchanged.
+    bins. :func:`own_acceleration` is subtracted from every ``*_x`` channel. A run at
+    constant speed is returned unchanged.
     """
-    from scipy import signal
-
     v = speed_samples_kmh(run)
     out = {ch: np.asarray(run.channels[ch], dtype=float) for ch in channels}
     if v is None:
         return out
-    fs = float(run.sample_rate_hz)
-    a = np.gradient(v / 3.6) * fs
-    sos = signal.butter(4, OWN_ACCELERATION_CUTOFF_HZ, fs=fs, output="sos")
-    a = signal.sosfiltfilt(sos, a)
+    a = own_acceleration(v, float(run.sample_rate_hz))
     for ch in channels:
         if ch.endswith("_x"):
             out[ch] = out[ch] - a
@@ -327,7 +335,7 @@ def piece_record(run: Response, run_index: int, i0: int, i1: int, channels: list
         name = slice_name(run.name, round(i0 / fs, 3), round(i1 / fs, 3))
     return Record(name, run.name, run_index, float(np.mean(v[i0:i1])), fs, i0 / fs, list(channels), data,
                   welch_grid(fs, i1 - i0, v[i0:i1]), psd, x0, role,
-                  np.array([global_channels.index(c) for c in channels], dtype=int))
+                  np.array([global_channels.index(c) for c in channels], dtype=int), v[i0:i1].copy())
 
 
 def build_varying_speed_records(measurement: Measurement, channels_per_run: list[list[str]],
