@@ -107,3 +107,42 @@ def test_a_hard_braking_run_keeps_pieces_one_segment_long():
     pieces = speed_pieces(3.6 * v, int(4 * FS))
     assert all(i1 - i0 >= 4 * FS for i0, i1 in pieces)
     assert pieces[-1][1] == v.size
+
+
+# --------------------------------------------------------------------------------------
+# speed dependence from the distance domain (diagnosis/order_character.py)
+# --------------------------------------------------------------------------------------
+def _tracks_of(signal_of, noise_sd: float = 0.05):
+    """RunOrders of a ramp 30 -> 60 km/h carrying ``signal_of(t, s)`` on white noise, with
+    the white noise's own expectation as the model, in time and over distance."""
+    from monorail_exu.diagnosis.order_character import RunOrders
+    from monorail_exu.diagnosis.spectra import measured_psd, welch_grid
+
+    t, v, s = ramp(30.0, 60.0, 60.0)
+    x = signal_of(t, s) + noise_sd * np.random.default_rng(7).standard_normal(t.size)
+    o = run_order_spectrum(x, FS, v)
+    grid = welch_grid(FS, t.size)
+    N = 2 * noise_sd ** 2 / FS                                  # one-sided white PSD, per Hz
+    n_model = np.where((o.order_per_m * v.min() >= 0.5) & (o.order_per_m * v.max() <= 20.0),
+                       N * np.mean(v * v) / np.mean(v), np.nan)   # distance-weighted v N
+    track = RunOrders("run.csv", 45.0, (30.0, 60.0), ["bogie_front_z"], {"bogie_front_z": o},
+                      {"bogie_front_z": n_model}, grid.band_hz,
+                      {"bogie_front_z": measured_psd(x, FS)[grid.band]}, {"bogie_front_z": np.full(grid.band.sum(), N)})
+    return [track], {"run.csv": grid.n_segments}
+
+
+def test_the_distance_domain_calls_a_wavelength_proportional_and_a_mode_constant():
+    from monorail_exu.diagnosis.characterise import Characterisation
+    from monorail_exu.diagnosis.order_character import characterise_in_distance
+
+    start = Characterisation("unknown")
+    tracks, k = _tracks_of(lambda t, s: 0.2 * np.cos(2 * np.pi * s / LAMBDA_M))
+    got = characterise_in_distance(start, tracks, k, (0.5, 10.0))
+    assert got.speed_dependence == "proportional"
+    assert abs(1 / got.wavelength_m - 1 / LAMBDA_M) <= 0.1 * tracks[0].orders["bogie_front_z"].d_order
+    tracks, k = _tracks_of(lambda t, s: 0.2 * np.cos(2 * np.pi * 6.3 * t))
+    got = characterise_in_distance(start, tracks, k, (0.5, 10.0))
+    assert got.speed_dependence == "constant" and got.wavelength_m is None
+    assert got.constant_hz == pytest.approx(6.3, abs=0.25 / 10)     # a tenth of a bin
+    tracks, k = _tracks_of(lambda t, s: 0.0 * t)
+    assert characterise_in_distance(start, tracks, k, (0.5, 10.0)).speed_dependence == "none"
