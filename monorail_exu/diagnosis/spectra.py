@@ -272,19 +272,38 @@ def line_kernel(bins_hz: np.ndarray, line_hz: np.ndarray, grid: WelchGrid) -> np
     if grid.speed_ratios is None or line_hz.size == 0:
         return (_kernel_lookup(bins_hz[:, None] - line_hz[None, :], grid)
                 + _kernel_lookup(bins_hz[:, None] + line_hz[None, :], grid))
-    rho = _speed_points(grid, float(np.max(np.minimum(line_hz, bins_hz[-1] + KERNEL_HALF_WIDTH_HZ))))
-    f = line_hz[None, :] * rho[:, None]                                     # (n_rho, n_lines)
-    out = (_kernel_lookup(bins_hz[:, None, None] - f[None], grid)
-           + _kernel_lookup(bins_hz[:, None, None] + f[None], grid))
-    return out.mean(axis=1)
+    h, table = _smeared_table(bins_hz, grid)
+    x = line_hz / h
+    inside = x < table.shape[0] - 1
+    i = np.where(inside, x, 0.0).astype(int)
+    w = np.where(inside, x - i, 0.0)[:, None]
+    out = (1 - w) * table[i] + w * table[np.minimum(i + 1, table.shape[0] - 1)]      # (n_lines, n_bins)
+    return np.where(inside[:, None], out, 0.0).T
 
 
-def _speed_points(grid: WelchGrid, f_max: float) -> np.ndarray:
-    """The speed ratios a line up to ``f_max`` needs: the quantiles merged in equal groups
-    (a power of two of them) so that neighbouring points lie at most a quarter bin apart."""
+#: Speed-smeared line kernels: tabulated over the line frequency in steps of
+#: 1/SMEARED_TABLE_STEPS bin (linear interpolation), per record's speed distribution.
+SMEARED_TABLE_STEPS = 16
+_SMEARED_TABLES: dict = {}
+_SMEARED_TABLES_MAX = 64
+
+
+def _smeared_table(bins_hz: np.ndarray, grid: WelchGrid) -> tuple[float, np.ndarray]:
+    """``mean_m K(f_k - f0 rho_m) + K(f_k + f0 rho_m)`` on a grid of line frequencies f0,
+    shape (n_f0, n_bins), and its step (Hz): the line kernel of a record at varying speed."""
     rho = grid.speed_ratios
-    spread = f_max * float(rho[-1] - rho[0])
-    m = 1
-    while m < rho.size and spread / m > 0.25 * grid.df:
-        m *= 2
-    return rho.reshape(m, -1).mean(axis=1)
+    key = (grid.fs, grid.nperseg, bins_hz.size, float(bins_hz[0]), float(bins_hz[-1]), rho.tobytes())
+    if key not in _SMEARED_TABLES:
+        h = grid.df / SMEARED_TABLE_STEPS
+        f_top = (bins_hz[-1] + KERNEL_LINE_BINS * grid.df) / float(rho[0])
+        f0 = np.arange(int(np.ceil(f_top / h)) + 2) * h
+        table = np.empty((f0.size, bins_hz.size))
+        for chunk in np.array_split(np.arange(f0.size), max(1, f0.size // 128)):
+            f = f0[chunk][None, :] * rho[:, None]                                  # (n_rho, n_chunk)
+            k = (_kernel_lookup(bins_hz[:, None, None] - f[None], grid)
+                 + _kernel_lookup(bins_hz[:, None, None] + f[None], grid))
+            table[chunk] = k.mean(axis=1).T
+        if len(_SMEARED_TABLES) >= _SMEARED_TABLES_MAX:
+            _SMEARED_TABLES.pop(next(iter(_SMEARED_TABLES)))
+        _SMEARED_TABLES[key] = (h, table)
+    return _SMEARED_TABLES[key]

@@ -146,3 +146,31 @@ def test_the_distance_domain_calls_a_wavelength_proportional_and_a_mode_constant
     assert got.constant_hz == pytest.approx(6.3, abs=0.25 / 10)     # a tenth of a bin
     tracks, k = _tracks_of(lambda t, s: 0.0 * t)
     assert characterise_in_distance(start, tracks, k, (0.5, 10.0)).speed_dependence == "none"
+
+
+# --------------------------------------------------------------------------------------
+# a line that follows the speed, as the Welch estimate sees it (diagnosis/spectra.py)
+# --------------------------------------------------------------------------------------
+@pytest.mark.parametrize("f0", [2.7, 5.6, 12.3])
+def test_the_speed_smeared_line_kernel_is_the_welch_psd_of_the_chirp(f0):
+    # a line at f0 v(t) / v_mean under a speed wandering +-5 % (periods 13 and 29 s):
+    # its Welch PSD against a^2/2 times the smeared kernel, within 10 % of the line's peak
+    # on every bin, and its power within 1 %
+    from monorail_exu.diagnosis.spectra import line_kernel, measured_psd, welch_grid
+
+    t = np.arange(int(60 * FS)) / FS
+    v = 50.0 * (1 + 0.03 * np.sin(2 * np.pi * t / 13.0) + 0.02 * np.sin(2 * np.pi * t / 29.0 + 1.0))
+    phase = 2 * np.pi * f0 * np.cumsum(v / np.mean(v)) / FS
+    a = 0.3
+    x = a * np.cos(phase)
+    grid = welch_grid(FS, t.size, v)
+    P = measured_psd(x, FS)[grid.band]
+    model = 0.5 * a * a * line_kernel(grid.band_hz, np.array([f0]), grid)[:, 0]
+    err = np.max(np.abs(P - model)) / np.max(P)
+    assert err <= 0.10
+    assert np.sum(model) == pytest.approx(np.sum(P), rel=0.01)
+    constant = welch_grid(FS, t.size)             # the same line at the mean speed misses it
+    sharp = 0.5 * a * a * line_kernel(grid.band_hz, np.array([f0]), constant)[:, 0]
+    print(f"f0 {f0} Hz: largest error {err:.3f} of the peak (at the mean speed: "
+          f"{np.max(np.abs(P - sharp)) / np.max(P):.3f})")
+    assert np.max(np.abs(P - sharp)) / np.max(P) > 3 * err
