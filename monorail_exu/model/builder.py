@@ -18,6 +18,12 @@ With a relaxation length the slip lag states are further (massless) coordinates 
 that element, integrated implicitly with it.
 In the linear regime the scheme is exact; beyond it the remainder lags by one step.
 This keeps Python to one compiled kernel call per step.
+
+A run at varying speed (:mod:`monorail_exu.inputs.motion`) keeps the same matrices, taken
+at the profile's highest speed; the kernel evaluates the law at v(t) and the remainder
+carries the difference. The drive torque of the profile's acceleration acts on the driving
+tyres' spin coordinates (:mod:`monorail_exu.model.traction`), and the bodies carry the
+moving frame's inertial load -m a(t) (:func:`_add_frame_acceleration_loads`).
 """
 from __future__ import annotations
 
@@ -377,23 +383,26 @@ def _add_frame_acceleration_loads(mbs, bodies) -> list:
 
 
 def _frame_acceleration_setter(model: Model):
-    """The per-step update of the frame loads: -a(t) along x at the grid time of t (None: constant speed).
+    """The per-step update of the frame loads: -a(t) along x, a at the grid time of t (None: constant speed).
 
-    The acceleration of a speed profile is constant on each of its segments, so the loads
-    are set only when it changes.
+    The acceleration of a speed profile is constant between its points, so the loads are set
+    only when t leaves the grid interval of the current value (one comparison a step).
     """
     if model.motion is None or not model.frame_loads:
         return None
-    acceleration, step, last = model.motion.acceleration, model.step, len(model.motion.acceleration) - 1
+    time, acceleration = model.motion.time, model.motion.acceleration
+    changes = np.concatenate([[-np.inf], time[np.flatnonzero(np.diff(acceleration)) + 1] - 0.5 * model.step, [np.inf]])
     set_load = model.mbs.SetLoadParameter
     loads = model.frame_loads
-    current = [0.0]
+    interval = [0.0, -1.0]   # [from, to) of the value set; empty: nothing set yet
 
     def set_frame_acceleration(t):
-        a = float(acceleration[min(max(int(round(t / step)), 0), last)])
-        if a != current[0]:
-            current[0] = a
-            for load in loads:
-                set_load(load, "loadVector", [-a, 0.0, 0.0])
+        if interval[0] <= t < interval[1]:
+            return
+        k = int(np.searchsorted(changes, t, side="right")) - 1
+        interval[0], interval[1] = changes[k], changes[k + 1]
+        a = float(acceleration[min(max(int(round(t / model.step)), 0), len(time) - 1)])
+        for load in loads:
+            set_load(load, "loadVector", [-a, 0.0, 0.0])
 
     return set_frame_acceleration

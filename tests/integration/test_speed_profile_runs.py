@@ -23,8 +23,13 @@ def planar_quasi_static(vehicle, a):
 
     Loads: the frame's inertial load -m a at each CoG, the traction M a / 8 at each driving tyre's
     contact (z = 0). Springs: air springs (shear and vertical) and traction links at their heights
-    between car body and bogie, the driving tyres' vertical stiffness to the ground. Returns the
-    displacements (car-body x the reference) and the load change of each axle, N.
+    between car body and bogie, the driving tyres' vertical stiffness to the ground. The air springs
+    carry the car body's weight W at their height, h_c - h_a below the car body's CoG and h_a - h_b
+    above the bogies': a pitch theta moves that vertical load sideways by theta times the height,
+    a moment W h theta (the geometric stiffness -W (h_c - h_a) on the car body's pitch, -W / 2
+    (h_a - h_b) on each bogie's; without it the load moved between a bogie's axles is 2.5 % low).
+    The tyres' forces act at their contact points. Returns the displacements (car-body x the
+    reference) and the load change of each axle, N.
     """
     L = vehicle.bogie.spacing
     xb = [L / 2, -L / 2]
@@ -54,6 +59,10 @@ def planar_quasi_static(vehicle, a):
         spring(2 * dt.vertical_stiffness, None, b, x, 0.0, "z")
         F[:] += 2 * vehicle.total_mass * a / 8 * row(b, x, 0.0, "x")
     F[:] -= vehicle.car_body.mass * a * row(0, 0.0, vehicle.car_body.cog_height, "x")
+    weight = vehicle.car_body.mass * vehicle.gravity
+    K[2, 2] -= weight * (vehicle.car_body.cog_height - a_s.height)
+    for b in (1, 2):
+        K[3 * b + 2, 3 * b + 2] -= weight / 2 * (a_s.height - vehicle.bogie.cog_height)
     u = np.zeros(9)
     u[1:] = np.linalg.solve(K[1:, 1:], F[1:])
     return u, np.array([-2 * dt.vertical_stiffness * (row(b, x, 0.0, "z") @ u) for b, x in axles])
@@ -62,7 +71,8 @@ def planar_quasi_static(vehicle, a):
 @pytest.mark.parametrize("profile", [[[0, 30], [14, 70]], [[0, 70], [14, 30]]], ids=["accelerating", "braking"])
 def test_steady_acceleration_is_carried_by_the_driving_tyres(profile):
     """8 s into a uniform acceleration (+-0.79 m/s^2): sum f_x = M a (1 %), car-body pitch and the
-    load moved between the axles of a bogie and between the bogies as the planar statics (5 %)."""
+    load moved between the axles of a bogie and between the bogies as the planar statics (1 %;
+    measured at most 0.04 %, 0.07 % and 0.05 % off)."""
     import exudyn as exu
 
     case = profile_case(profile, track={"scale": 0.0})
@@ -81,7 +91,7 @@ def test_steady_acceleration_is_carried_by_the_driving_tyres(profile):
     assert f_x.sum() == pytest.approx(case.vehicle.total_mass * a, rel=0.01)
     u, axle = planar_quasi_static(load_vehicle(), a)
     pitch = model.mbs.GetNodeOutput(model.body_nodes["carbody"], exu.OutputVariableType.Coordinates)[4]
-    assert pitch == pytest.approx(u[2], rel=0.05)
+    assert pitch == pytest.approx(u[2], rel=0.01)
     static = np.array([t.preload for t in tyres.tyres])
     d = tyres.driving
     order = [tyres.names.index(f"driving_{b}_{k}_{s}") for b in ("front", "rear") for k in (1, 2)
@@ -91,8 +101,8 @@ def test_steady_acceleration_is_carried_by_the_driving_tyres(profile):
     within = [(change[1] - change[0]) / 2, (change[3] - change[2]) / 2]
     between = (change[2:].sum() - change[:2].sum()) / 2
     for got, want in zip(within, [(axle[1] - axle[0]) / 2, (axle[3] - axle[2]) / 2]):
-        assert got == pytest.approx(want, rel=0.05)
-    assert between == pytest.approx((axle[2:].sum() - axle[:2].sum()) / 2, rel=0.05)
+        assert got == pytest.approx(want, rel=0.01)
+    assert between == pytest.approx((axle[2:].sum() - axle[:2].sum()) / 2, rel=0.01)
 
 
 def test_a_constant_profile_is_the_constant_speed_run():
@@ -111,13 +121,48 @@ def test_a_constant_profile_is_the_constant_speed_run():
         assert np.max(np.abs(varying.forces[name] - reference.forces[name])) <= 1e-9 * 4e4
 
 
-@pytest.mark.parametrize("profile", [[[0, 30], [10, 60]], [[0, 60], [10, 30]]], ids=["ramp", "braking"])
-def test_speed_profiles_converge_with_the_step(profile):
-    """A ramp 30 -> 60 km/h and a braking run 60 -> 30 km/h on a rough beam: the car-body and bogie
-    accelerations at 2 ms within 1 % of their rms of a run at 0.5 ms."""
-    runs = [simulate_run(profile_case(profile, run_in=2.0, step=h, track={"seed": 5}), None).response
-            for h in (0.002, 0.0005)]
+RELAXATION = {f"{k}_tyre.relaxation_length": 0.25 for k in ("driving", "guide", "stabilizing")}
+
+
+@pytest.mark.parametrize("profile, overrides", [([[0, 30], [10, 60]], {}), ([[0, 60], [10, 30]], {}),
+                                                ([[0, 60], [10, 30]], RELAXATION)],
+                         ids=["ramp", "braking", "braking-with-slip-lag"])
+def test_speed_profiles_converge_with_the_step(profile, overrides):
+    """A ramp 30 -> 60 km/h and a braking run 60 -> 30 km/h on a rough beam (also with the tyres'
+    slip lag, whose explicit remainder (v_ref - v(t)) / sigma is the one a wrong reference speed
+    makes unstable): the car-body and bogie accelerations at 2 ms within 1 % of their rms of a run
+    at 0.5 ms."""
+    runs = [simulate_run(profile_case(profile, run_in=2.0, step=h, track={"seed": 5}, overrides=overrides),
+                         None).response for h in (0.002, 0.0005)]
     for name in ("carbody_front_z", "carbody_rear_z", "carbody_front_x", "bogie_front_z", "bogie_rear_y"):
         fine = runs[1].channels[name]
         err = np.sqrt(np.mean((runs[0].channels[name] - fine) ** 2)) / np.sqrt(np.mean(fine ** 2))
         assert err < 0.01, (name, err)
+
+
+def test_the_run_command_with_a_speed_profile(tmp_path, capsys):
+    """A bad profile: one line naming the file and the key, exit 2, nothing written; a good one: its run
+    ``run_profile.csv`` with the speed column, the metrics' mean and extreme speeds."""
+    import json
+
+    from monorail_exu.cli.main import main
+    from monorail_exu.files.measurement import read_measurement
+
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("format: monorail-case/1\nrun:\n  speeds_kmh: [60]\n  speed_profile: [[0, 30], [12, 50]]\n")
+    assert main(["run", str(bad), "--out", str(tmp_path / "x")]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert err == [f"error: {bad}: run: give exactly one of speeds_kmh (constant speeds) and speed_profile "
+                   "(one run at varying speed), not both"]
+    assert not (tmp_path / "x").exists()
+    good = tmp_path / "good.yaml"
+    good.write_text("format: monorail-case/1\ntrack: {scale: 0.5}\noutput: {plots: false}\n"
+                    "run:\n  run_in_s: 1.0\n  speed_profile: [[0, 30], [6, 50], [10, 50]]\n")
+    assert main(["run", str(good), "--out", str(tmp_path / "out"), "--quiet"]) == 0
+    assert capsys.readouterr().out.startswith("speed profile 30-50 km/h (mean 43.")
+    run = read_measurement(tmp_path / "out").runs[0]
+    assert run.name == "run_profile.csv" and len(run.metadata["speed_kmh"]) == len(run.time) == 2000
+    metrics = json.loads((tmp_path / "out" / "metrics.json").read_text())["runs"]["run_profile.csv"]
+    assert metrics["speed_profile"] and metrics["speed_min_kmh"] == 30 and metrics["speed_max_kmh"] == 50
+    assert metrics["speed_kmh"] == pytest.approx(np.mean(run.metadata["speed_kmh"]), rel=1e-9)
+    assert (tmp_path / "out" / "forces" / "forces_profile.csv").exists()
