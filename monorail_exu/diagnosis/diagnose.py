@@ -15,6 +15,11 @@
    baseline is below :data:`NONE_GAP_DB`, or the best effect leaves more than
    :data:`NONE_RATIO` of it.
 
+Runs that carry a per-sample speed (the measurement format's column ``speed_kmh``) are
+recorded at their own mean speeds, cut into pieces where the speed leaves +-5 % of its
+mean, and their speed dependence is decided in the distance domain (order tracking;
+:func:`records_of`, :func:`characterise_varying_speed`).
+
 Optionally (``confirm=True``) the verdict's deterministic part (its lines or transient)
 is simulated in the time domain at every hold-out speed with a smooth track and its
 Welch PSD replaces the linear one; the resulting gap is reported beside the linear one

@@ -5,7 +5,8 @@ map and the peak search use the whole runs; the hypotheses are fitted on the FIT
 records and judged on the HOLD-OUT records. With two or more speeds the runs are
 split by speed (alternate speeds: the lowest is fitted, the next held out, ...); a
 single run is cut in time, its first half fitted and its second half held out
-(``run_60kmh.csv[0:20]``, seconds).
+(``run_60kmh.csv[0:20]``, seconds). Runs at varying speed (a per-sample speed column):
+:func:`build_varying_speed_records` (docs/diagnosis-output.md, "Runs at varying speed").
 """
 from __future__ import annotations
 
@@ -278,10 +279,11 @@ def speed_pieces(speed_kmh: np.ndarray, min_samples: int, tolerance: float = SPE
     """Consecutive sample ranges of a run, each within ``tolerance`` of its own mean speed.
 
     Greedy from the start: each piece is the longest stretch from its first sample whose
-    speed stays within the tolerance of its own mean. A piece shorter than ``min_samples`` (one Welch segment) is grown
-    to that length (its speed then leaves the tolerance: a run accelerating faster than
-    ``2 tolerance v / T_segment``), and a last piece shorter than that joins the one
-    before.
+    speed stays within the tolerance of its own mean. A piece shorter than ``min_samples``
+    (the diagnosis uses :func:`min_duration_s`) is grown to that length (its speed then
+    leaves the tolerance: a run accelerating faster than ``2 tolerance v / T_min``), a
+    last piece shorter than that joins the one before, and a run within the tolerance or
+    shorter than two pieces stays whole.
 
     Parameters
     ----------
