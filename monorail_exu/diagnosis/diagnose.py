@@ -27,6 +27,11 @@ Where the averaged spectra say ``none``, ``local_defect`` is judged in time on i
 passage evidence: held out, or in sample for a defect seen once
 (:mod:`.transient_verdict`).
 
+Runs that carry a per-sample speed (the measurement format's column ``speed_kmh``) are
+recorded at their own mean speeds, cut into pieces where the speed leaves +-5 % of its
+mean, and their speed dependence is decided in the distance domain (order tracking;
+:func:`records_of`, :func:`characterise_varying_speed`).
+
 Optionally (``confirm=True``) the verdict's deterministic part (its lines or transient)
 is simulated in the time domain at every hold-out speed with a smooth track and its
 Welch PSD replaces the linear one; the resulting gap is reported beside the linear one
@@ -49,7 +54,15 @@ from monorail_exu.diagnosis.effects import CATALOGUE, EFFECTS, FITTERS
 from monorail_exu.diagnosis.fitting import Context, Fit, baseline_circumference
 from monorail_exu.diagnosis.further import FurtherEffect, further_effects
 from monorail_exu.diagnosis.locate import Peak, base_model, candidate_exclusions, find_peaks, fit_nuisance
-from monorail_exu.diagnosis.records import Record, build_records, check_lengths
+from monorail_exu.diagnosis.order_character import RunOrders, characterise_in_distance, run_orders
+from monorail_exu.diagnosis.records import (
+    Record,
+    build_records,
+    build_varying_speed_records,
+    check_lengths,
+    has_varying_speed,
+)
+from monorail_exu.diagnosis.spectra import welch_grid
 from monorail_exu.diagnosis.transient_search import TransientDetection, detect_transient, transient_extra
 from monorail_exu.diagnosis.transient_verdict import TransientJudgement, judge_transient
 from monorail_exu.errors import CaseError, MeasurementError
@@ -156,6 +169,7 @@ class Diagnosis:
     also: list = field(default_factory=list)
     detection: TransientDetection | None = None
     judgement: TransientJudgement | None = None
+    orders: list = field(repr=False, default_factory=list)
 
     @property
     def fitted(self) -> Fit:
@@ -400,7 +414,7 @@ def diagnose(measurement, baseline=None, *, effects=EFFECTS, confirm: bool = Tru
     for note in notes:
         log.warning(note)
         warnings.warn(note, stacklevel=2)
-    runs, pieces = build_records(measurement, per_run, channels)
+    runs, pieces = records_of(measurement, per_run, channels, case)
     fit_records = [p for p in pieces if p.role == "fit"]
     hold_records = [p for p in pieces if p.role == "holdout"]
     bank = ModelBank(case, channels)
@@ -425,6 +439,11 @@ def diagnose(measurement, baseline=None, *, effects=EFFECTS, confirm: bool = Tru
     t0 = time.perf_counter()
     lam_max = case.track.wavelength_band_m[1]
     character = characterise(runs, models, peaks, {r.name: r.speed / lam_max for r in runs})
+    tracks = []
+    if has_varying_speed(measurement):
+        t1 = time.perf_counter()
+        character, tracks = characterise_varying_speed(measurement, runs, models, character, case)
+        timing["order tracking"] = time.perf_counter() - t1
     timing["characterise"] = time.perf_counter() - t0
 
     # 3: explain
@@ -473,7 +492,7 @@ def diagnose(measurement, baseline=None, *, effects=EFFECTS, confirm: bool = Tru
         peaks=peaks, character=character, hypotheses=ordered, verdict=verdict, before=before, after=after,
         fit_runs=[r.name for r in fit_records], holdout_runs=[r.name for r in hold_records],
         runs=runs, pieces=pieces, bank=bank, measurement=measurement, timing_s=timing, warnings=notes, also=also,
-        detection=detection, judgement=judgement)
+        detection=detection, judgement=judgement, orders=tracks)
     if verdict.in_sample:
         diagnosis.fit_runs = diagnosis.holdout_runs = [r.name for r in judgement.records]
     if confirm and verdict.effect != "none":
@@ -591,3 +610,36 @@ def _transient_keys(diagnosis: Diagnosis, out: dict) -> None:
         out["verdict"]["evidence"] = diagnosis.judgement.evidence()
     if diagnosis.in_sample:
         out["shrinkage"]["in_sample"] = True
+
+
+# --------------------------------------------------------------------------------------
+# runs at varying speed (docs/diagnosis-output.md, "Runs at varying speed")
+# --------------------------------------------------------------------------------------
+def records_of(measurement: Measurement, per_run: list[list[str]], channels: list[str], case: Case
+               ) -> tuple[list[Record], list[Record]]:
+    """Whole-run and fit / hold-out records; a data set whose runs carry a per-sample speed
+    gets :func:`~monorail_exu.diagnosis.records.build_varying_speed_records` (every record
+    at its own mean speed, which must lie in the vehicle's speed range)."""
+    if not has_varying_speed(measurement):
+        return build_records(measurement, per_run, channels)
+    runs, pieces = build_varying_speed_records(measurement, per_run, channels)
+    lo, hi = case.vehicle.speed_range_kmh
+    for r in runs:
+        if not lo <= r.speed_kmh <= hi:
+            raise MeasurementError(f"{measurement.folder / r.run}: record {r.name}: mean speed {r.speed_kmh:.4g} km/h "
+                                   f"is outside the speed range {lo:g}-{hi:g} km/h of vehicle {case.vehicle.name}")
+    return runs, pieces
+
+
+def characterise_varying_speed(measurement: Measurement, runs: list[Record], models: dict,
+                               character: Characterisation, case: Case
+                               ) -> tuple[Characterisation, list[RunOrders]]:
+    """Speed dependence and wavelength from the distance domain
+    (:func:`~monorail_exu.diagnosis.order_character.characterise_in_distance`), and every
+    run's order spectra (for the report)."""
+    tracks, segments = [], {}
+    for i, r in enumerate(measurement.runs):
+        own = [rec for rec in runs if rec.run_index == i]
+        tracks.append(run_orders(measurement, i, own, models))
+        segments[r.name] = welch_grid(own[0].fs, len(r.time)).n_segments
+    return characterise_in_distance(character, tracks, segments, case.track.wavelength_band_m), tracks
