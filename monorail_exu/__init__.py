@@ -4,7 +4,7 @@ Three levels of entry: functions on arrays (:mod:`monorail_exu.analysis`), recor
 builders (:func:`load_vehicle`, :func:`build_model`, :func:`solve`, :func:`linearize`),
 and orchestrators (:func:`run_case`, :func:`simulate_run`).
 """
-__version__ = "0.2.0"
+__version__ = "0.3.0"
 
 from monorail_exu.analysis import *  # noqa: F401,F403  (sperling_index, amplitude_spectrum, ...)
 from monorail_exu.config.case import Case, load_case

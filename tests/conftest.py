@@ -15,7 +15,7 @@ def pytest_addoption(parser):
     group = parser.getgroup("monorail-exu step accuracy (tests/integration/test_step_accuracy.py)")
     group.addoption("--newton-tolerance", type=float, default=None, metavar="TOL",
                     help="Newton relativeTolerance (solver.newton_tolerance) of the 2 ms run under test; "
-                         "default: the case's (the 0.25 ms reference keeps it)")
+                         "default: the case's (the 0.25 ms reference runs at 1e-8)")
     group.addoption("--oor-amplitude-mm", type=float, default=None, metavar="MM",
                     help="wheel out-of-round amplitude of both runs, mm; default: the case's 6 mm "
                          "(15 mm lifts tyres off)")

@@ -193,9 +193,10 @@ class SolverSection(Strict):
         0.9, description="rho_infinity of generalized-alpha")
     newton: Literal["modified", "full"] = "modified"
     newton_tolerance: Positive = Field(
-        1e-8, description="relative tolerance of Newton's residual in each step (Exudyn's "
-                          "timeIntegration.newton.relativeTolerance), dimensionless; 1e-6 costs about 0.8 "
-                          "times a step and moves the accelerations by about 1e-5 of their rms")
+        1e-6, description="relative tolerance of Newton's residual in each step (Exudyn's "
+                          "timeIntegration.newton.relativeTolerance), dimensionless; the loosest for which "
+                          "the step-accuracy bands hold unchanged; 1e-8 costs about 1.25 times a step and "
+                          "moves the accelerations by about 1e-5 of their rms")
 
 
 class OutputSection(Strict):

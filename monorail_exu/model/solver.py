@@ -32,16 +32,16 @@ class SolverSettings:
         ``modified`` (Jacobian kept while it converges; fast) or ``full``.
     newton_tolerance : float
         Relative tolerance of Newton's residual in each step (Exudyn's
-        ``newton.relativeTolerance``), dimensionless; default 1e-8, Exudyn's own. 1e-6
-        changes the main case's accelerations by about 1e-5 of their rms and its
-        metrics by about 5e-6, keeps the step-accuracy bands unchanged and costs about
-        0.8 times a step at 1e-8 (fewer modified-Newton iterations).
+        ``newton.relativeTolerance``), dimensionless; default 1e-6, the loosest for
+        which the step-accuracy bands hold unchanged (Exudyn's own 1e-8 changes the main
+        case's accelerations by about 1e-5 of their rms and its metrics by about 5e-6,
+        and costs about 1.25 times a step: more modified-Newton iterations).
     """
 
     step_s: float = 0.002
     spectral_radius: float = 0.9
     newton: str = "modified"
-    newton_tolerance: float = 1e-8
+    newton_tolerance: float = 1e-6
 
 
 @dataclass

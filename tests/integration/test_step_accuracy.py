@@ -31,7 +31,7 @@ def pair(request):
     if amplitude is not None:
         changes["wheels.out_of_round[0].amplitude_mm"] = amplitude
     default = load_case(CASES / "chongqing_oor.yaml", changes)
-    reference = default.with_overrides({"solver.step_s": 0.00025})
+    reference = default.with_overrides({"solver.step_s": 0.00025, "solver.newton_tolerance": 1e-8})
     tolerance = request.config.getoption("--newton-tolerance")
     if tolerance is not None:
         default = default.with_overrides({"solver.newton_tolerance": tolerance})
