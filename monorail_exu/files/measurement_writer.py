@@ -74,19 +74,23 @@ def _run_file_names(runs: list[Response]) -> list[str]:
     return names  # type: ignore[return-value]
 
 
+def _finite_column(values, t: np.ndarray, label: str, name: str) -> np.ndarray:
+    """One column as float64, as long as the time and finite everywhere, or one line naming it."""
+    x = np.asarray(values, dtype=np.float64)
+    if x.shape != t.shape:
+        raise MeasurementError(f"{label}: column {name!r}: {x.shape} samples, time has {t.shape}")
+    bad = np.flatnonzero(~np.isfinite(x))
+    if bad.size:
+        what = "NaN" if np.isnan(x[bad[0]]) else "non-finite value"
+        raise MeasurementError(f"{label}: column {name!r}, sample {int(bad[0])}: {what}")
+    return x
+
+
 def _check_speed_samples(r: Response, t: np.ndarray, label: str) -> np.ndarray | None:
     """Validate the per-sample speed of a run at varying speed (None for a constant speed)."""
     if r.speed_samples_kmh is None:
         return None
-    v = np.asarray(r.speed_samples_kmh, dtype=np.float64)
-    if v.shape != t.shape:
-        raise MeasurementError(
-            f"{label}: column {SPEED_COLUMN!r}: {v.shape} samples, time has {t.shape}"
-        )
-    bad = np.flatnonzero(~np.isfinite(v))
-    if bad.size:
-        what = "NaN" if np.isnan(v[bad[0]]) else "non-finite value"
-        raise MeasurementError(f"{label}: column {SPEED_COLUMN!r}, sample {int(bad[0])}: {what}")
+    v = _finite_column(r.speed_samples_kmh, t, label, SPEED_COLUMN)
     mean = check_speed_samples(v, label, lambda i: f"sample {i}")
     off = speed_mismatch(float(r.speed_kmh), mean)
     if off is not None:
@@ -124,16 +128,7 @@ def _check_response(r: Response, label: str) -> tuple[np.ndarray, np.ndarray, li
     order = sorted(r.channels, key=channel_sort_key)
     data = np.empty((t.size, len(order)))
     for c, name in enumerate(order):
-        x = np.asarray(r.channels[name], dtype=np.float64)
-        if x.shape != t.shape:
-            raise MeasurementError(
-                f"{label}: column {name!r}: {x.shape} samples, time has {t.shape}"
-            )
-        bad = np.flatnonzero(~np.isfinite(x))
-        if bad.size:
-            what = "NaN" if np.isnan(x[bad[0]]) else "non-finite value"
-            raise MeasurementError(f"{label}: column {name!r}, sample {int(bad[0])}: {what}")
-        data[:, c] = x
+        data[:, c] = _finite_column(r.channels[name], t, label, name)
     speed = _check_speed_samples(r, t, label)
     check_time(t, label, lambda i: f"sample {i}")
     return t, data, order, speed

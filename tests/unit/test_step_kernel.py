@@ -125,10 +125,12 @@ def test_a_retried_step_restarts_from_the_state_time():
     assert not np.allclose(first, retried)
 
 
-@pytest.mark.parametrize("sigma, gain, method2", [(0.0, 1.0, True), (0.25, 0.6, True), (0.25, 1.0, False)])
-def test_kernel_equals_numpy_law_at_varying_speed(sigma, gain, method2):
-    """A run at varying speed: the kernel reads v(t), s(t) and a(t) from the table's last columns; the
-    numpy law at v(t), the radius deviation at the angle s(t) / R, the spin load a(t) times its gain."""
+@pytest.mark.parametrize("sigma, gain, method2, slip_input",
+                         [(0.0, 1.0, True, False), (0.25, 0.6, True, True), (0.25, 1.0, False, False)])
+def test_kernel_equals_numpy_law_at_varying_speed(sigma, gain, method2, slip_input):
+    """A run at varying speed: the kernel reads v(t), s(t) and a(t) from the table's last columns
+    (after a curved route's slip input, where there is one); the numpy law at v(t), the radius
+    deviation at the angle s(t) / R, the spin load a(t) times its gain."""
     tyres = tyre_set(sigma, gain)
     rng = np.random.default_rng(11)
     K, C = tyres.linearization()
@@ -142,8 +144,9 @@ def test_kernel_equals_numpy_law_at_varying_speed(sigma, gain, method2):
     ramp_s = 0.03
     floats, ints = pack_step_constants(tyres, np.hstack([tyres.force_matrix, K, C]), ltg, STEP, ramp_s, HARMONICS,
                                        method2, N_T, True, spin_load)
-    table = np.hstack([u_table, ud_table, motion])
-    inputs = TyreInputs(time, STEP, u_table, ud_table)
+    slip_table = rng.normal(size=(N_T, tyres.n)) * 0.01 if slip_input else None
+    table = np.hstack([u_table, ud_table] + ([slip_table] if slip_input else []) + [motion])
+    inputs = TyreInputs(time, STEP, u_table, ud_table, slip_table)
     along = TyreInputs(time, STEP, motion, motion)   # the same interpolation for v, s, a
     record = np.zeros((2, N_T, tyres.n))
     force = np.zeros(tyres.n_q)
@@ -168,11 +171,12 @@ def test_kernel_equals_numpy_law_at_varying_speed(sigma, gain, method2):
             dR, dRd = np.zeros(tyres.n), np.zeros(tyres.n)
             dR[tyres.driving] = w[0] * r
             dRd[tyres.driving] = wd[0] * r + w[0] * rt * (v / r_roll + qd_p[spin])
-        expected = tyres.forces(q_p, qd_p, u, ud, dR, dRd, v=v) + K @ q_p + C @ qd_p
+        slip = inputs.slip_at(t)
+        expected = tyres.forces(q_p, qd_p, u, ud, dR, dRd, v=v, slip_input=slip) + K @ q_p + C @ qd_p
         expected[spin] += a * spin_load
         assert np.max(np.abs(force - expected)) <= 1e-10 * np.max(np.abs(expected))
-        f_n = tyres.forces_and_slips(q_p, qd_p, u, ud, dR, dRd, v=v)[0]
+        f_n = tyres.forces_and_slips(q_p, qd_p, u, ud, dR, dRd, v=v, slip_input=slip)[0]
         np.testing.assert_allclose(record[0, int(round(t / STEP))], f_n, rtol=1e-10, atol=1e-10 * f_n.max())
         # the speed matters: the law at the reference speed differs
         assert np.max(np.abs(force - expected)) < 1e-3 * np.max(np.abs(
-            tyres.forces(q_p, qd_p, u, ud, dR, dRd) + K @ q_p + C @ qd_p - expected))
+            tyres.forces(q_p, qd_p, u, ud, dR, dRd, slip_input=slip) + K @ q_p + C @ qd_p - expected))
