@@ -204,14 +204,14 @@ def build_model(vehicle: Vehicle, speed_kmh: float, inputs: TyreInputs, harmonic
     reservoir = (add_reservoir_branches(mbs, vehicle, nC, bogie_nodes, bending)
                  if vehicle.air_spring.model == "reservoir" else None)
     sensors = {} if linear_only else _add_sensors(mbs, vehicle, oC, bogie_bodies)
-    curve = _add_route_loads(mbs, nC, bogie_nodes) if frame_table is not None else (None, None)
+    frame = _add_frame_loads(mbs, nC, bogie_nodes) if frame_table is not None else (None, None)
 
     mbs.Assemble()
     ltg = np.array(mbs.systemData.GetObjectLTGODE2(oT), dtype=int)
     model = Model(SC, mbs, vehicle, speed, tyres, oT, ltg, K_lin, C_lin, inputs, sensors, spring_sensors,
                   {"carbody": nC, "bogies": bogie_nodes, "spin": nS}, bending, list(harmonics),
                   radius_deviation, ramp_s, reservoir=reservoir, motion=motion)
-    model.frame_object, model.carbody_roll_sensor = curve
+    model.frame_object, model.carbody_roll_sensor = frame
     model.frame_table = frame_table
     if not linear_only:
         model.pre_step = _make_pre_step(model, record_forces)
@@ -285,9 +285,9 @@ def _add_tyres(mbs, vehicle: Vehicle, tyres: RollingTyreSet, bogie_nodes):
     return oT, nS, K_lin, C_lin
 
 
-def _add_route_loads(mbs, carbody_node, bogie_nodes):
-    """A curved route: the carrier of its frame loads and a sensor of the car body's rotation
-    (its roll relative to the beam). Returns (object, sensor)."""
+def _add_frame_loads(mbs, carbody_node, bogie_nodes):
+    """A moving frame (a curved route, a speed profile): the carrier of its frame loads and a
+    sensor of the car body's rotation (its roll relative to the beam). Returns (object, sensor)."""
     from monorail_exu.model.frame_loads import add_frame_load_element
 
     obj = add_frame_load_element(mbs, [carbody_node, *bogie_nodes])
