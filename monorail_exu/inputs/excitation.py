@@ -49,28 +49,24 @@ class TyreInputs:
 
     def at(self, t: float) -> tuple[np.ndarray, np.ndarray]:
         """Inputs at time t (exact on the grid, linear between grid points)."""
-        s = t / self.step
-        i = int(round(s))
-        last = len(self.time) - 1
-        if abs(s - i) < 1e-6:
-            i = min(max(i, 0), last)
-            return self.u[i], self.ud[i]
-        i0 = min(max(int(np.floor(s)), 0), last - 1)
-        w = min(max(s - i0, 0.0), 1.0)
-        return (1 - w) * self.u[i0] + w * self.u[i0 + 1], (1 - w) * self.ud[i0] + w * self.ud[i0 + 1]
+        return grid_row(self.u, t, self.step), grid_row(self.ud, t, self.step)
 
     def slip_at(self, t: float) -> np.ndarray | None:
         """Slip input at time t (as :meth:`at`), or None without one."""
-        if self.slip is None:
-            return None
-        s = t / self.step
-        i = int(round(s))
-        last = len(self.time) - 1
-        if abs(s - i) < 1e-6:
-            return self.slip[min(max(i, 0), last)]
-        i0 = min(max(int(np.floor(s)), 0), last - 1)
-        w = min(max(s - i0, 0.0), 1.0)
-        return (1 - w) * self.slip[i0] + w * self.slip[i0 + 1]
+        return None if self.slip is None else grid_row(self.slip, t, self.step)
+
+
+def grid_row(table: np.ndarray, t: float, step: float) -> np.ndarray:
+    """Row of a table on the step grid at time t: exact on the grid, linear between grid points
+    (a retried, smaller step), held beyond its ends. The model's kernel reads its tables alike."""
+    x = t / step
+    i = int(round(x))
+    last = len(table) - 1
+    if abs(x - i) < 1e-6:
+        return table[min(max(i, 0), last)]
+    i0 = min(max(int(np.floor(x)), 0), last - 1)
+    w = min(max(x - i0, 0.0), 1.0)
+    return (1 - w) * table[i0] + w * table[i0 + 1]
 
 
 def tabulate_inputs(tyres, speed: float, time: np.ndarray, step: float, surfaces=None,

@@ -48,7 +48,7 @@ from exudyn.itemInterface import (
 )
 
 from monorail_exu.config.vehicle import Vehicle
-from monorail_exu.inputs.excitation import TyreInputs
+from monorail_exu.inputs.excitation import TyreInputs, grid_row
 from monorail_exu.inputs.wheels import Harmonic
 from monorail_exu.model.air_spring import add_reservoir_branches
 from monorail_exu.model.layout import (
@@ -374,7 +374,8 @@ def _make_pre_step(model: Model, record: bool):
     motion = model.motion
     spin_load = spin_load_per_acceleration(model.vehicle, tyres) if motion is not None else None
     floats, ints = pack_step_constants(tyres, force_map, model.tyre_coordinates, inputs.step, model.ramp_s,
-                                       model.harmonics, model.radius_deviation, n_t, record, spin_load)
+                                       model.harmonics, model.radius_deviation, n_t, record, spin_load,
+                                       slip_input=inputs.slip is not None)
     blocks = [inputs.u, inputs.ud] + ([inputs.slip] if inputs.slip is not None else [])
     table = np.ascontiguousarray(np.hstack(blocks + ([motion.table()] if motion is not None else [])))
     recorded = np.zeros((4, n_t, tyres.n)) if record else np.zeros((2, 1, 1))
@@ -412,17 +413,12 @@ def _make_pre_step(model: Model, record: bool):
 def _with_frame_loads(model: Model, tyre_pre_step):
     """The pre-step of a moving frame (a curved route, a speed profile): the tyres' step, then
     the frame loads of the step's end (:mod:`monorail_exu.model.frame_loads`), one more force vector set."""
-    from monorail_exu.model.frame_loads import table_row
-
     table, step, obj = model.frame_table, model.inputs.step, model.frame_object
     set_parameter = model.mbs.SetObjectParameter
-    last = len(table) - 1
 
     def pre_step(mbs_, t):
         tyre_pre_step(mbs_, t)
-        i = int(t / step + 0.5)
-        on_grid = abs(t / step - i) < 1e-6 and i <= last
-        set_parameter(obj, "forceVector", table[i] if on_grid else table_row(table, t, step))
+        set_parameter(obj, "forceVector", grid_row(table, t, step))
         return True
 
     return pre_step

@@ -203,16 +203,3 @@ def add_frame_load_element(mbs, nodes: list[int]) -> int:
     (empty: nothing to assemble, measured cheaper than zero matrices): the carrier of the frame loads'
     force vector, set each step by the pre-step. Returns the object's index."""
     return mbs.AddObject(ObjectGenericODE2(nodeNumbers=list(nodes), forceVector=[0.0] * (6 * len(nodes))))
-
-
-def table_row(table: np.ndarray, t: float, step: float) -> np.ndarray:
-    """Row of a step-grid table at time t: exact on the grid, linear between grid points
-    (a retried, smaller step)."""
-    x = t / step
-    i = int(round(x))
-    last = len(table) - 1
-    if abs(x - i) < 1e-6:
-        return table[min(max(i, 0), last)]
-    i0 = min(max(int(np.floor(x)), 0), last - 1)
-    w = min(max(x - i0, 0.0), 1.0)
-    return (1 - w) * table[i0] + w * table[i0 + 1]

@@ -32,7 +32,7 @@ from monorail_exu.model.jit import njit
 # integer header: sizes and flags, then offsets of the sections
 (N, ND, NQ, NLAG, NLAT, NT, NH, RADIUS_DEV, GAIN, RECORD, SPIN0, LAG0,
  I_LTG, I_DRIVING, I_LAT, I_LON, I_HTYRE, I_RATES, I_DISP, I_MAP,
- F_RATES, F_DISP, F_MAP, F_TYRE, F_DRIVE, F_LAG, F_HARM, VARYING, HEADER) = range(29)
+ F_RATES, F_DISP, F_MAP, F_TYRE, F_DRIVE, F_LAG, F_HARM, VARYING, SLIP_IN, HEADER) = range(30)
 # float header: scalars
 SPEED, STEP, RAMP = range(3)
 # per-tyre rows of the F_TYRE section (each n long)
@@ -42,7 +42,7 @@ V_OVER_R, SAFE_C_SLIP, HAS_SLIP, GAIN_D, R_ROLL, SPIN_LOAD, DRIVE_ROWS = range(7
 
 
 def pack_step_constants(tyres, force_map, ltg, step, ramp_s, harmonics, radius_deviation, n_t, record,
-                        spin_load=None):
+                        spin_load=None, slip_input=False):
     """The kernel's constants as one float and one integer array.
 
     Parameters
@@ -66,6 +66,9 @@ def pack_step_constants(tyres, force_map, ltg, step, ramp_s, harmonics, radius_d
         A run at varying speed (:mod:`monorail_exu.model.traction`): generalized force on each
         driving tyre's spin coordinate per unit acceleration, N m / (m/s^2); the kernel then
         reads speed, distance and acceleration from the table's last three columns.
+    slip_input : bool
+        Whether the table carries a third block of n columns after the surface inputs: a
+        curved beam's slip input per tyre (:mod:`monorail_exu.inputs.route_inputs`).
 
     Returns
     -------
@@ -90,7 +93,7 @@ def pack_step_constants(tyres, force_map, ltg, step, ramp_s, harmonics, radius_d
     ints = np.zeros(HEADER, dtype=np.int64)
     ints[[N, ND, NQ, NLAG, NLAT, NT, NH]] = n, nd, nq, tyres.n_lag, len(tyres.lag_lat), n_t, len(used)
     ints[[RADIUS_DEV, GAIN, RECORD, VARYING]] = bool(used), not np.all(gain == 1.0), record, spin_load is not None
-    ints[SPIN0], ints[LAG0] = 6 * tyres.n_bogies, tyres.lag.start
+    ints[SPIN0], ints[LAG0], ints[SLIP_IN] = 6 * tyres.n_bogies, tyres.lag.start, slip_input
     floats = []
     at = 0
     for key, part in zip((None, F_RATES, F_DISP, F_MAP, F_TYRE, F_DRIVE, F_LAG, F_HARM), float_sections):
@@ -180,8 +183,8 @@ def tyre_step(q_all, qd_all, qdd_all, t, clock, fc, ic, table, force, record):
     ud = np.empty(n)
     # a third block of n columns: the route's slip input of a curved beam (inputs/route_inputs.py);
     # the motion's three columns (v, s, a) come last in a run at varying speed
-    slip_input = table.shape[1] >= 3 * n
-    mo = table.shape[1] - 3
+    slip_input = ic[SLIP_IN]
+    mo = (3 if slip_input else 2) * n
     a_in = np.zeros(n)
     s = t / step
     i = int(np.rint(s))
