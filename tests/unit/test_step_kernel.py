@@ -43,6 +43,32 @@ def reference(tyres, K, C, q, qd, u, ud, dR, dRd, slip=None):
     return tyres.forces(q, qd, u, ud, dR, dRd, slip_input=slip) + K @ q + C @ qd, law[0], law[3]
 
 
+def step_at_random_state(tyres, rng, trial, time, floats, ints, table, force, record):
+    """One kernel call from a random state (at a grid time every other trial, else between grid
+    times), behind three other coordinates. Returns t, the clock and the predicted end state."""
+    q, qd, qdd = random_state(tyres, rng)
+    t = float(rng.uniform(0.0, time[-1])) if trial % 2 else float(time[trial % N_T])
+    t_n = t - STEP * rng.uniform(0.2, 1.0)
+    clock = np.array([t_n, t_n])
+    pad = rng.normal(size=3)
+    tyre_step(np.concatenate([pad, q]), np.concatenate([pad, qd]), np.concatenate([pad, qdd]), t, clock,
+              floats, ints, table, force, record)
+    h = t - t_n
+    return t, t_n, clock, q + h * qd + (0.5 * h * h) * qdd, qd + h * qdd
+
+
+def radius_deviation(tyres, t, ramp_s, travelled, speed, q_p, qd_p):
+    """Method 2's radius deviation (m) and its rate (m/s) at the wheels' angle travelled / R + phi."""
+    w, wd = ramp(np.array([t]), ramp_s)
+    spin = slice(6 * tyres.n_bogies, 6 * tyres.n_bogies + tyres.n_spin)
+    r_roll = tyres.r_roll[tyres.driving]
+    r, rt = harmonic_sum(HARMONICS, tyres.n_spin, travelled / r_roll + q_p[spin])
+    dR, dRd = np.zeros(tyres.n), np.zeros(tyres.n)
+    dR[tyres.driving] = w[0] * r
+    dRd[tyres.driving] = wd[0] * r + w[0] * rt * (speed / r_roll + qd_p[spin])
+    return dR, dRd
+
+
 @pytest.mark.parametrize("sigma, gain, method2, slip_input", [
     (0.0, 1.0, False, False), (0.0, 0.6, True, False), (0.25, 1.0, False, False), (0.25, 0.6, True, False),
     (0.0, 1.0, False, True), (0.25, 0.6, True, True)])
@@ -59,31 +85,16 @@ def test_kernel_equals_numpy_law(sigma, gain, method2, slip_input):
     slip_table = rng.normal(size=(N_T, tyres.n)) * 0.2 if slip_input else None
     inputs = TyreInputs(time, STEP, u_table, ud_table, slip_table)
     ramp_s = 0.03
-    floats, ints = pack_step_constants(tyres, force_map, ltg, STEP, ramp_s, HARMONICS, method2, N_T, True)
+    floats, ints = pack_step_constants(tyres, force_map, ltg, STEP, ramp_s, HARMONICS, method2, N_T, True,
+                                       slip_input=slip_input)
     table = np.hstack([u_table, ud_table] + ([slip_table] if slip_input else []))
     record = np.zeros((4, N_T, tyres.n))
     force = np.zeros(tyres.n_q)
     lifted = saturated = sliding = 0
     for trial in range(60):
-        q, qd, qdd = random_state(tyres, rng)
-        t = float(rng.uniform(0.0, time[-1])) if trial % 2 else float(time[trial % N_T])
-        t_n = t - STEP * rng.uniform(0.2, 1.0)
-        clock = np.array([t_n, t_n])
-        pad = rng.normal(size=3)
-        tyre_step(np.concatenate([pad, q]), np.concatenate([pad, qd]), np.concatenate([pad, qdd]), t, clock,
-                  floats, ints, table, force, record)
-        h = t - t_n
-        q_p, qd_p = q + h * qd + (0.5 * h * h) * qdd, qd + h * qdd
+        t, t_n, clock, q_p, qd_p = step_at_random_state(tyres, rng, trial, time, floats, ints, table, force, record)
         u, ud = inputs.at(t)
-        dR = dRd = None
-        if method2:
-            w, wd = ramp(np.array([t]), ramp_s)
-            spin = slice(6 * tyres.n_bogies, 6 * tyres.n_bogies + tyres.n_spin)
-            r_roll = tyres.r_roll[tyres.driving]
-            r, rt = harmonic_sum(HARMONICS, tyres.n_spin, V * t / r_roll + q_p[spin])
-            dR, dRd = np.zeros(tyres.n), np.zeros(tyres.n)
-            dR[tyres.driving] = w[0] * r
-            dRd[tyres.driving] = wd[0] * r + w[0] * rt * (V / r_roll + qd_p[spin])
+        dR, dRd = radius_deviation(tyres, t, ramp_s, V * t, V, q_p, qd_p) if method2 else (None, None)
         slip = inputs.slip_at(t)
         expected, f_n, delta = reference(tyres, K, C, q_p, qd_p, u, ud, dR, dRd, slip)
         assert np.max(np.abs(force - expected)) <= 1e-10 * np.max(np.abs(expected))
@@ -143,7 +154,7 @@ def test_kernel_equals_numpy_law_at_varying_speed(sigma, gain, method2, slip_inp
     spin_load = rng.uniform(1e4, 2e4, tyres.n_spin)
     ramp_s = 0.03
     floats, ints = pack_step_constants(tyres, np.hstack([tyres.force_matrix, K, C]), ltg, STEP, ramp_s, HARMONICS,
-                                       method2, N_T, True, spin_load)
+                                       method2, N_T, True, spin_load, slip_input=slip_input)
     slip_table = rng.normal(size=(N_T, tyres.n)) * 0.01 if slip_input else None
     table = np.hstack([u_table, ud_table] + ([slip_table] if slip_input else []) + [motion])
     inputs = TyreInputs(time, STEP, u_table, ud_table, slip_table)
@@ -152,25 +163,10 @@ def test_kernel_equals_numpy_law_at_varying_speed(sigma, gain, method2, slip_inp
     force = np.zeros(tyres.n_q)
     spin = slice(6 * tyres.n_bogies, 6 * tyres.n_bogies + tyres.n_spin)
     for trial in range(40):
-        q, qd, qdd = random_state(tyres, rng)
-        t = float(rng.uniform(0.0, time[-1])) if trial % 2 else float(time[trial % N_T])
-        t_n = t - STEP * rng.uniform(0.2, 1.0)
-        clock = np.array([t_n, t_n])
-        pad = rng.normal(size=3)
-        tyre_step(np.concatenate([pad, q]), np.concatenate([pad, qd]), np.concatenate([pad, qdd]), t, clock,
-                  floats, ints, table, force, record)
-        h = t - t_n
-        q_p, qd_p = q + h * qd + (0.5 * h * h) * qdd, qd + h * qdd
+        t, _, _, q_p, qd_p = step_at_random_state(tyres, rng, trial, time, floats, ints, table, force, record)
         u, ud = inputs.at(t)
         v, s, a = along.at(t)[0]
-        dR = dRd = None
-        if method2:
-            w, wd = ramp(np.array([t]), ramp_s)
-            r_roll = tyres.r_roll[tyres.driving]
-            r, rt = harmonic_sum(HARMONICS, tyres.n_spin, s / r_roll + q_p[spin])
-            dR, dRd = np.zeros(tyres.n), np.zeros(tyres.n)
-            dR[tyres.driving] = w[0] * r
-            dRd[tyres.driving] = wd[0] * r + w[0] * rt * (v / r_roll + qd_p[spin])
+        dR, dRd = radius_deviation(tyres, t, ramp_s, s, v, q_p, qd_p) if method2 else (None, None)
         slip = inputs.slip_at(t)
         expected = tyres.forces(q_p, qd_p, u, ud, dR, dRd, v=v, slip_input=slip) + K @ q_p + C @ qd_p
         expected[spin] += a * spin_load
