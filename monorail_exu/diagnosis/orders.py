@@ -16,7 +16,8 @@ Resampling (:func:`resample_to_distance`), anti-aliased for the orders of intere
    uniform distance grid of step ``v_min / fs``: every time step spans at least one grid
    step, so this is an upsampling everywhere in the run and aliases nothing;
 2. a zero-phase FIR low-pass over distance at the order Nyquist ``1 / (2 ds)`` of the
-   output grid (:func:`scipy.signal.resample_poly`, Kaiser window) and a decimation by an
+   output grid (:func:`scipy.signal.resample_poly` with the toolkit's one anti-aliasing filter,
+   :func:`monorail_exu.analysis.resampling.anti_alias_filter`) and a decimation by an
    integer factor to the output step ``ds``, chosen so that the highest order of interest
    ``n_max`` lies below 0.8 times the order Nyquist: ``ds <= 0.4 / n_max``.
 
@@ -37,6 +38,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy import interpolate, signal
 
+from monorail_exu.analysis.resampling import anti_alias_filter
 from monorail_exu.analysis.spectra import travelled_distance
 from monorail_exu.diagnosis.spectra import BAND_HZ, OVERLAP, SEGMENT_S
 
@@ -130,7 +132,7 @@ def resample_to_distance(x, fs: float, speed_ms, order_max_per_m: float | None =
     q = max(1, int(np.floor(NYQUIST_FRACTION / (2.0 * n_max * fine))))
     grid = fine * np.arange(int(np.floor(s[-1] / fine)) + 1)
     x_fine = interpolate.CubicSpline(s, x)(grid)
-    values = x_fine if q == 1 else signal.resample_poly(x_fine, 1, q)
+    values = x_fine if q == 1 else signal.resample_poly(x_fine, 1, q, window=anti_alias_filter(1, q))
     n_out = int(np.floor((grid.size - 1) / q)) + 1
     log.debug("order tracking: %d samples over %.4g m, step %.4g m (fine %.4g m, factor %d)",
               n_out, s[-1], q * fine, fine, q)

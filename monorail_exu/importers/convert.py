@@ -34,15 +34,16 @@ from fractions import Fraction
 
 import numpy as np
 from scipy.interpolate import make_interp_spline
-from scipy.signal import firwin, resample_poly
+from scipy.signal import resample_poly
 
+from monorail_exu.analysis.resampling import FILTER_HALF_LENGTH, anti_alias_filter
 from monorail_exu.errors import CaseError, MeasurementError
 from monorail_exu.files.measurement_format import MAX_JITTER, MIN_DURATION_S, format_number, format_value
 from monorail_exu.importers.import_map import ACCELERATION_UNITS, SPEED_UNITS, ImportMap
 from monorail_exu.importers.recording import Recording
 from monorail_exu.response import Response
 
-__all__ = ["anti_alias_filter", "convert_recording", "edge_s", "resample_onto", "run_file_name"]
+__all__ = ["convert_recording", "edge_s", "resample_onto", "run_file_name"]
 
 log = logging.getLogger("monorail_exu.importers")
 
@@ -55,10 +56,6 @@ _UNIT_SPELLINGS = {"m/s^2": "m/s^2", "m/s²": "m/s^2", "m/s2": "m/s^2", "m/s/s":
 MAX_RATE_DENOMINATOR = 1000
 #: Relative difference from the exact rate ratio that a simpler ratio may have.
 RATE_TOLERANCE = 1e-4
-#: Half-length of the anti-aliasing FIR filter in units of max(up, down) taps.
-FILTER_HALF_LENGTH = 32
-#: Kaiser window parameter of the anti-aliasing filter.
-KAISER_BETA = 9.0
 # A time stamp closer to a grid point than this fraction of a step is on it.
 _ON_GRID = 1e-6
 
@@ -149,18 +146,6 @@ def edge_s(t: np.ndarray, rate: float) -> float:
     if (up, down) == (1, 1):
         return 0.0
     return FILTER_HALF_LENGTH * max(up, down) / up * step
-
-
-def anti_alias_filter(up: int, down: int) -> np.ndarray:
-    """The FIR low-pass of a rate change by up/down: cut-off at the lower Nyquist frequency.
-
-    A Kaiser window (beta 9, about 90 dB stop-band attenuation) over
-    2 * 32 * max(up, down) + 1 taps: the pass band is flat within 1e-4 up to about
-    0.9 of the lower Nyquist frequency (scipy's default, beta 5 over 20 * max taps,
-    leaves errors near 1e-3 and lets a DC offset leak into images).
-    """
-    m = max(up, down)
-    return firwin(2 * FILTER_HALF_LENGTH * m + 1, 1.0 / m, window=("kaiser", KAISER_BETA))
 
 
 def _change_rate(y: np.ndarray, up: int, down: int) -> np.ndarray:
