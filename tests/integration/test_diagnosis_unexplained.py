@@ -272,11 +272,11 @@ def test_a_speed_dropout_neither_blows_up_nor_moves_the_answer(store, tmp_path):
         assert not rec.t0_s * FS <= n // 2 < rec.t0_s * FS + rec.grid.n_samples
 
 
-@pytest.mark.xfail(strict=True, reason="regression found on 2026-12-22, not yet traced: the wheel_oor fit leaves "
-                   "4.03 of the 5.67 dB hold-out gap (ratio 0.71 > 0.5), so the verdict is unexplained")
 def test_a_run_ending_at_standstill_keeps_its_moving_part(store):
     """A run whose speed column ends in 5 s of standstill (speed 0, the sensors' noise
-    alone): no record holds those samples, and the diagnosis of its moving part stands."""
+    alone): no record holds those samples, and the diagnosis of its moving part stands,
+    the synthetic 1 mm eccentricity found within 0.15 mm (the run without its standstill:
+    1.07 mm)."""
     m = read_measurement(store.folder("wander"))
     r = m.runs[1]
     n, extra = len(r.time), int(5 * FS)
@@ -290,6 +290,7 @@ def test_a_run_ending_at_standstill_keeps_its_moving_part(store):
     for rec in (x for x in d.runs if x.run == r.name):
         assert rec.t0_s * FS + rec.grid.n_samples <= n
     assert d.verdict.effect == "wheel_oor"
+    assert abs(d.verdict.fit.parameters["eccentricity_mm"] - 1.0) < 0.15
 
 
 def test_absurd_values_are_refused_by_the_reader_and_survived_by_diagnose(store, tmp_path, capsys):

@@ -19,6 +19,8 @@ from monorail_exu.diagnosis.records.band import SOURCE_SHARE, held_band, roll_of
 from monorail_exu.diagnosis.records.orders import ORDER_SPEED_SHARE, order_samples, resample_to_distance
 from monorail_exu.diagnosis.records.pieces import (
     MIN_SPEED_KMH,
+    channels_without_own_acceleration,
+    moving_own_acceleration,
     moving_stretches,
     own_acceleration,
     without_coherent_own_acceleration,
@@ -295,6 +297,28 @@ def test_a_channel_beyond_any_acceleration_is_ignored_with_a_note(case, tmp_path
     r = replace(r, channels={"carbody_front_z": bad})
     with pytest.raises(Exception, match="no car-body vertical channel"):
         usable_channels(Measurement(tmp_path, [r]), case)
+
+
+def test_a_step_to_standstill_gives_the_moving_part_no_acceleration():
+    """A run at 60 km/h braking at 0.5 m/s^2 to 20 km/h (hand formula: dv/dt = -0.5 m/s^2
+    in the ramp, 0 at constant speed), whose speed column then drops to 0 between two
+    samples: the moving part's own acceleration is the hand value to 1e-3 m/s^2 more than
+    5 s from the ramp's corners (the 0.5 Hz low-pass rings about them), and the
+    longitudinal channel of a car that only rolls on keeps less than 1e-3 m/s^2 of the
+    step in the 3 s before it (a low-pass of the whole run put 5.7 m/s^2 there)."""
+    fs = 200.0
+    t = np.arange(int(60 * fs)) / fs
+    v = np.clip(60.0 - 1.8 * np.clip(t - 10.0, 0.0, None), 20.0, None)
+    v[t >= 50.0] = 0.0
+    ramp_end = 10.0 + 40.0 / 1.8
+    a = moving_own_acceleration(v, fs)
+    hand = np.where((t > 10.0) & (t < ramp_end), -0.5, 0.0)
+    away = (np.abs(t - 10.0) > 5.0) & (np.abs(t - ramp_end) > 5.0) & (t < 50.0)
+    assert np.max(np.abs(a[away] - hand[away])) < 1e-3
+    assert np.all(a[t >= 50.0] == 0.0)
+    still = Response(t, {"carbody_front_x": np.zeros_like(t)}, float(np.mean(v)), name="r", speed_samples_kmh=v)
+    x = channels_without_own_acceleration(still, ["carbody_front_x"])["carbody_front_x"]
+    assert np.max(np.abs(x[(t > 47.0) & (t < 50.0)])) < 1e-3
 
 
 def test_the_response_to_the_own_acceleration_is_conditioned_out_and_nothing_else():

@@ -56,7 +56,24 @@ def own_acceleration(speed_kmh: np.ndarray, fs: float) -> np.ndarray:
     from scipy import signal
 
     a = np.gradient(np.asarray(speed_kmh, dtype=float) / 3.6) * fs
-    return signal.sosfiltfilt(signal.butter(4, OWN_ACCELERATION_CUTOFF_HZ, fs=fs, output="sos"), a)
+    sos = signal.butter(4, OWN_ACCELERATION_CUTOFF_HZ, fs=fs, output="sos")
+    return signal.sosfiltfilt(sos, a, padlen=min(a.size - 1, 3 * (2 * len(sos) + 1)))
+
+
+def moving_own_acceleration(speed_kmh: np.ndarray, fs: float) -> np.ndarray:
+    """:func:`own_acceleration` of each moving stretch of a run on its own, m/s^2, zero at
+    every sample slower than :data:`MIN_SPEED_KMH`.
+
+    A speed column that ends in standstill or drops out steps to zero between two samples;
+    the zero-phase low-pass of one ``dv/dt`` over the whole run would spread that step's
+    deceleration over seconds of the moving part before it (up to 2.3 m/s^2 between 2 s
+    and 1 s before a step from 60 km/h), an acceleration the car never had.
+    """
+    v = np.asarray(speed_kmh, dtype=float)
+    a = np.zeros_like(v)
+    for i0, i1 in moving_stretches(v, 2):
+        a[i0:i1] = own_acceleration(v[i0:i1], fs)
+    return a
 
 
 def channels_without_own_acceleration(run: Response, channels: list[str]) -> dict[str, np.ndarray]:
@@ -72,7 +89,7 @@ def channels_without_own_acceleration(run: Response, channels: list[str]) -> dic
     out = {ch: np.asarray(run.channels[ch], dtype=float) for ch in channels}
     if v is None:
         return out
-    a = own_acceleration(v, float(run.sample_rate_hz))
+    a = moving_own_acceleration(v, float(run.sample_rate_hz))
     for ch in channels:
         if ch.endswith("_x"):
             out[ch] = out[ch] - a
