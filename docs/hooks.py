@@ -21,7 +21,8 @@ MARKER = "<!-- case-reference -->"
 ROOT = Path(__file__).resolve().parents[1]
 #: Committed figures of the repository the manual shows, under their place in the site.
 FIGURES = {"assets/fig14.png": ROOT / "results" / "paper" / "fig14.png",
-           "assets/curve_tyre_forces.png": ROOT / "results" / "curve_speed" / "plots" / "curve_tyre_forces.png"}
+           "assets/curve_tyre_forces.png": ROOT / "results" / "curve_speed" / "plots" / "curve_tyre_forces.png",
+           "assets/guideway_speed.png": ROOT / "results" / "guideway_speed" / "plots" / "guideway_speed.png"}
 
 
 def on_files(files, config):

@@ -54,18 +54,21 @@ def write_columns(path: str | os.PathLike, columns: Mapping[str, Sequence[float]
     return atomic_write(path, write)
 
 
-def write_rows(path: str | os.PathLike, rows: Sequence[Mapping], float_format: str = "%.6g") -> Path:
-    """Write records as CSV; the columns are the keys of the first record.
+def write_rows(path: str | os.PathLike, rows: Sequence[Mapping], float_format: str = "%.6g",
+               columns: Sequence[str] | None = None) -> Path:
+    """Write records as CSV; the columns are ``columns``, or the keys of the first record.
 
     Parameters
     ----------
     rows : sequence of mapping
-        One record per line, every record with the first one's keys.
+        One record per line, every record with the columns' keys.
     float_format : str
         printf-style format of a float cell; NaN and None are empty cells, other
         values are written with ``str``.
+    columns : sequence of str, optional
+        The header (needed for no rows: a header alone is written).
     """
-    columns = list(rows[0])
+    columns = list(rows[0]) if columns is None else list(columns)
     lines = [",".join(columns)]
     lines += [",".join(_cell(r[c], float_format) for c in columns) for r in rows]
     return atomic_write_text(path, "\n".join(lines) + "\n")

@@ -7,6 +7,10 @@ a star where the first side tyre unloads; and ``plots/curve_unload_speeds.csv``,
 radius, superelevation, balance speed, ``unload_speed_kmh``, ``unloading_tyre``, ``status`` and
 ``note`` (:func:`monorail_exu.analysis.unloading.unload_speed`).
 
+``guideway_speed`` (a time-mode study with variants on a flexible guideway): the dynamic
+amplification, deck accelerations and ride against speed, rigid and flexible side by side
+(:mod:`monorail_exu.studies.guideway_figure`).
+
 The functions take the rows of :class:`monorail_exu.studies.run.StudyResult` (the task metrics
 with their ``curve.<key>`` columns) and build figures without pyplot.
 """
@@ -154,13 +158,25 @@ def write_curve_tyre_forces(rows: Sequence[dict], folder: str | Path, dpi: int =
     return [figure, table]
 
 
-#: The figures a study file may name under ``figures:``.
-STUDY_FIGURES = {"curve_tyre_forces": write_curve_tyre_forces}
+def _write_curve_tyre_forces(rows: Sequence[dict], folder: str | Path, study) -> list[Path]:
+    return write_curve_tyre_forces(rows, folder)
 
 
-def write_study_figures(rows: Sequence[dict], names: Sequence[str], folder: str | Path) -> list[Path]:
+def _write_guideway_speed(rows: Sequence[dict], folder: str | Path, study) -> list[Path]:
+    from monorail_exu.studies.guideway_figure import write_guideway_speed
+
+    return write_guideway_speed(rows, folder, study)
+
+
+#: The figures a study file may name under ``figures:``: each writer takes the study's rows,
+#: the plots folder and the :class:`~monorail_exu.studies.study.Study`.
+STUDY_FIGURES = {"curve_tyre_forces": _write_curve_tyre_forces,
+                 "guideway_speed": _write_guideway_speed}
+
+
+def write_study_figures(rows: Sequence[dict], names: Sequence[str], folder: str | Path, study) -> list[Path]:
     """Write the named figures of :data:`STUDY_FIGURES` into ``folder``; return the files written."""
     written = []
     for name in names:
-        written += STUDY_FIGURES[name](rows, folder)
+        written += STUDY_FIGURES[name](rows, folder, study)
     return written

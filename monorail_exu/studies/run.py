@@ -191,7 +191,8 @@ def _write_plots(result: StudyResult, plot_metrics: Sequence[str] | None) -> Non
     if result.study.figures:
         from monorail_exu.studies.figures import write_study_figures
 
-        result.plots += write_study_figures(result.rows, result.study.figures, result.out / "plots")
+        result.plots += write_study_figures(result.rows, result.study.figures, result.out / "plots",
+                                            result.study)
 
 
 def _run(study: Study, out: Path, workers: int | None, dask: DaskConnection | None, progress: bool,

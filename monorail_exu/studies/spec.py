@@ -18,7 +18,8 @@ full-factorial ``grid``::
     grid:
       wheels.out_of_round[0].amplitude_mm: [2, 4, 6]
       track.seed: [1, 2]
-    figures: [curve_tyre_forces]   # optional: figures of the study's own (studies/figures.py)
+    figures: [curve_tyre_forces]   # optional: figures of the study's own (studies/figures.py):
+                                   # curve_tyre_forces, guideway_speed
 
 Dotted keys follow :mod:`monorail_exu.config.keys`: keys under
 ``scale.`` and ``overrides.`` are vehicle parameters (as in the vehicle file), all
@@ -68,7 +69,7 @@ class StudyModel(Strict):
     speeds_kmh: typing.Annotated[list[typing.Annotated[float, Field(gt=0)]], Field(min_length=1)] | None = None
     one_at_a_time: dict[str, typing.Annotated[list[Any], Field(min_length=1)]] = Field(default_factory=dict)
     grid: dict[str, typing.Annotated[list[Any], Field(min_length=1)]] = Field(default_factory=dict)
-    figures: list[Literal["curve_tyre_forces"]] = Field(default_factory=list)
+    figures: list[Literal["curve_tyre_forces", "guideway_speed"]] = Field(default_factory=list)
 
 
 def _lines(exc: CaseError) -> list[str]:
@@ -215,10 +216,13 @@ def load_study(path: str | Path) -> Study:
 
 def _figure_problems(spec: StudyModel, cases: list[Case], src: str) -> list[str]:
     """One line per figure of ``figures:`` that the study cannot draw."""
-    if "curve_tyre_forces" not in spec.figures:
-        return []
+    problems = []
     curved = any(c.route is not None and c.route.steady_curves() for c in cases)
-    if spec.mode == "time" and curved:
-        return []
-    return [f"{src}: figures: curve_tyre_forces needs mode: time and variants on a curved route "
-            f"(a track.route with a curve)"]
+    if "curve_tyre_forces" in spec.figures and not (spec.mode == "time" and curved):
+        problems.append(f"{src}: figures: curve_tyre_forces needs mode: time and variants on a curved route "
+                        f"(a track.route with a curve)")
+    flexible = any(c.track.guideway is not None for c in cases)
+    if "guideway_speed" in spec.figures and not (spec.mode == "time" and flexible):
+        problems.append(f"{src}: figures: guideway_speed needs mode: time and variants on a flexible guideway "
+                        f"(a track.guideway)")
+    return problems

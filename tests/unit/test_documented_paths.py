@@ -17,7 +17,7 @@ import pytest
 
 ROOT = Path(__file__).resolve().parents[2]
 TOPS = ("monorail_exu/", "cases/", "tests/", "benchmarks/", "docs/", "examples/", "results/paper/",
-        "results/curve_speed/")
+        "results/curve_speed/", "results/guideway_speed/")
 #: The README, every page of the manual (docs/, its generated gallery pages left out) and the study's README.
 DOCUMENTS = [ROOT / "README.md",
              *sorted(p for p in (ROOT / "docs").rglob("*.md") if "generated" not in p.relative_to(ROOT / "docs").parts),
