@@ -1,6 +1,6 @@
 """monorail-exu: vehicle dynamics of straddle-type monorails on Exudyn.
 
-Entry for notebooks: :func:`run` and :func:`study` (``import monorail_exu as mx``;
+Entry for notebooks: :func:`run`, :func:`study` and :func:`diagnose` (``import monorail_exu as mx``;
 ``mx.run("case.yaml", speeds=[60])``), returning results that summarise themselves and give
 tables (``to_dataframe()``) and figures (``plot_*``). Below them three levels: functions on
 arrays (:mod:`monorail_exu.analysis`), records and builders (:func:`load_vehicle`,
@@ -20,6 +20,7 @@ __version__ = "0.3.0"
 _LAZY = {
     "run": "monorail_exu.api", "study": "monorail_exu.api",
     "RunResults": "monorail_exu.api", "StudyResults": "monorail_exu.api",
+    "diagnose": "monorail_exu.api_diagnose", "DiagnosisResults": "monorail_exu.api_diagnose",
     "Case": "monorail_exu.config.case", "load_case": "monorail_exu.config.case",
     "Vehicle": "monorail_exu.config.vehicle", "load_vehicle": "monorail_exu.config.vehicle",
     "CaseError": "monorail_exu.errors", "MeasurementError": "monorail_exu.errors",
