@@ -5,7 +5,8 @@ per problem (file and key path) with exit status 2 and no traceback (``--debug``
 shows it), and so is an operating-system error (a full disk, a read-only folder);
 a run whose time integration fails (:class:`~monorail_exu.errors.SolverError`)
 exits with status 1; Ctrl-C (KeyboardInterrupt) exits with status 130 and one line
-``interrupted; ...``, having written nothing. Warnings the toolkit logs (logger ``monorail_exu``, WARNING
+``interrupted; ...``, having written nothing, and SIGTERM likewise with status 143
+(:mod:`monorail_exu.cli.signals`). Warnings the toolkit logs (logger ``monorail_exu``, WARNING
 and above) are shown as one line each on stderr: ``warning: ...``.
 """
 from __future__ import annotations
@@ -15,6 +16,7 @@ import json
 import logging
 import sys
 
+from monorail_exu.cli.signals import interrupt_status, terminate_as_interrupt
 from monorail_exu.errors import MonorailError, SolverError, UsageError
 
 log = logging.getLogger("monorail_exu")
@@ -203,7 +205,8 @@ def main(argv: list[str] | None = None) -> int:
     args = parser.parse_args(argv)
     show_toolkit_log(args.debug)
     try:
-        return args.func(args)
+        with terminate_as_interrupt():
+            return args.func(args)
     except SolverError as exc:
         if args.debug:
             raise
@@ -215,9 +218,9 @@ def main(argv: list[str] | None = None) -> int:
         for line in str(exc).splitlines():
             print(f"error: {line}", file=sys.stderr)
         return 2
-    except KeyboardInterrupt:
+    except KeyboardInterrupt as exc:
         print("interrupted; nothing was written", file=sys.stderr)
-        return 130
+        return interrupt_status(exc)
     except OSError as exc:   # one the toolkit did not name itself: still one line, no traceback
         if args.debug:
             raise

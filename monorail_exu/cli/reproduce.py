@@ -4,6 +4,8 @@ from __future__ import annotations
 import logging
 import sys
 
+from monorail_exu.cli.signals import interrupt_status
+
 
 def reproduce_command(args) -> int:
     from monorail_exu.paper.reproduce import cache_folder, log, reproduce
@@ -12,10 +14,10 @@ def reproduce_command(args) -> int:
         log.setLevel(logging.INFO)   # one line per stage on stderr
     try:
         rep = reproduce(args.out, quick=args.quick, workers=args.workers, force=args.force)
-    except KeyboardInterrupt:
+    except KeyboardInterrupt as exc:
         print(f"interrupted; {args.out} was not written (finished tasks are kept in "
               f"{cache_folder(args.out, args.quick)}: run the same command again to resume)", file=sys.stderr)
-        return 130
+        return interrupt_status(exc)
     print(f"wrote the study's figures and tables to {args.out} ({rep.facts['mode']} mode)")
     return 0
 

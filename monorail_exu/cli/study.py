@@ -5,6 +5,7 @@ import sys
 from pathlib import Path
 
 from monorail_exu.api import study as run_study_api
+from monorail_exu.cli.signals import interrupt_status
 from monorail_exu.studies.folder import PARTIAL_TABLE, RESOLVED, TABLE, TIMINGS, default_study_out
 from monorail_exu.studies.spec import load_study
 
@@ -30,10 +31,10 @@ def study_command(args) -> int:
     try:
         result = run_study_api(study, out=out, workers=args.workers, scheduler=args.scheduler,
                                progress=not args.quiet)
-    except KeyboardInterrupt:
+    except KeyboardInterrupt as exc:
         print(f"interrupted; finished tasks are kept in {out / 'tasks'} and listed in {out / PARTIAL_TABLE} "
               f"(run the same command again to resume)", file=sys.stderr)
-        return 130
+        return interrupt_status(exc)
     n = len(result.rows)
     print(f"{study.name}: {n} tasks ({len(study.variants)} variants x {len(study.speeds_kmh)} speeds), "
           f"{result.computed} computed, {result.reused} reused, {len(result.failed)} failed, "

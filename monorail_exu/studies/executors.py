@@ -28,11 +28,13 @@ log = logging.getLogger(__name__)
 
 
 def _init_worker(parent_pid: int | None = None) -> None:
-    """Set up a pool worker: ignore Ctrl-C (the main process stops the pool), and end
+    """Set up a pool worker: ignore Ctrl-C (the main process stops the pool), end on SIGTERM
+    (the main process's own handler, inherited through fork, is not the worker's), and end
     when the main process dies (killed: no orphaned workers)."""
     import signal
 
     signal.signal(signal.SIGINT, signal.SIG_IGN)
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)
     if parent_pid is None:
         return
     if sys.platform.startswith("linux"):

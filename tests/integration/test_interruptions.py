@@ -31,9 +31,10 @@ SHORT = {"run.speeds_kmh": [60], "run.duration_s": 10, "run.run_in_s": 1}
 STARTED = "steps of"   # the log line of a run whose integration starts
 
 
-def interrupted_after_start(args: list[str], cwd: Path, runs_before_sigint: int = 1, wait_s: float = 1.0):
-    """Run the CLI in a subprocess, send SIGINT ``wait_s`` after its ``runs_before_sigint``-th
-    run started integrating; return (exit status, stderr lines after the SIGINT, runs started)."""
+def interrupted_after_start(args: list[str], cwd: Path, runs_before_sigint: int = 1, wait_s: float = 1.0,
+                            sig: int = signal.SIGINT):
+    """Run the CLI in a subprocess, send ``sig`` (SIGINT) ``wait_s`` after its ``runs_before_sigint``-th
+    run started integrating; return (exit status, stderr lines after the signal, runs started)."""
     env = {"PYTHONPATH": str(ROOT), "MPLBACKEND": "Agg", "PATH": "/usr/bin:/bin"}
     with subprocess.Popen([sys.executable, "-m", "monorail_exu.cli.main", "--debug", *args], cwd=cwd,
                           env=env, stderr=subprocess.PIPE, text=True) as proc:
@@ -43,7 +44,7 @@ def interrupted_after_start(args: list[str], cwd: Path, runs_before_sigint: int 
             if started == runs_before_sigint:
                 break
         time.sleep(wait_s)
-        proc.send_signal(signal.SIGINT)
+        proc.send_signal(sig)
         rest = proc.stderr.read().splitlines()
         proc.wait(timeout=120)
     started += sum(STARTED in line for line in rest)
@@ -60,6 +61,18 @@ def test_ctrl_c_during_run_exits_130_and_writes_nothing(tmp_path):
     assert code == 130 and started == 1
     assert err == ["interrupted; nothing was written"]
     assert sorted(p.name for p in tmp_path.iterdir()) == ["proj"]   # no results, no staging folder
+
+
+def test_sigterm_during_run_exits_143_and_writes_nothing(tmp_path):
+    """A batch scheduler's stop (SIGTERM to the process) is an interruption as Ctrl-C is."""
+    (tmp_path / "proj").mkdir()
+    (tmp_path / "proj" / "case.yaml").write_text((CASES / "chongqing_baseline.yaml").read_text())
+    code, err, started = interrupted_after_start(
+        ["run", "proj/case.yaml", "--out", "out", "--quiet", "--set", "run.speeds_kmh=[60]",
+         "--set", "run.duration_s=300", "--set", "run.run_in_s=1"], tmp_path, sig=signal.SIGTERM)
+    assert code == 143 and started == 1
+    assert err == ["interrupted; nothing was written"]
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["proj"]
 
 
 #: Four tasks of 300 s records: long enough to be interrupted inside the first.
@@ -91,6 +104,29 @@ def test_ctrl_c_stops_a_study_on_a_pool(tmp_path):
     assert code == 130 and time.monotonic() - start < 300
     assert len(err) == 1 and err[0].startswith("interrupted; finished tasks are kept in")
     assert not list((tmp_path / "out" / "tasks").iterdir())
+
+
+def test_sigterm_stops_a_study_on_a_pool_and_its_workers(tmp_path):
+    """SIGTERM to the study's main process alone (as a scheduler sends it, not to the process
+    group as a terminal's Ctrl-C): exit 143, the finished tasks kept, no worker left running."""
+    import os
+
+    path = write_study(tmp_path, LONG_STUDY)
+    start = time.monotonic()
+    code, err, _ = interrupted_after_start(["study", str(path), "--out", "out", "--workers", "2", "--quiet"],
+                                           tmp_path, sig=signal.SIGTERM)
+    assert code == 143 and time.monotonic() - start < 300
+    assert len(err) == 1 and err[0].startswith("interrupted; finished tasks are kept in")
+    assert not list((tmp_path / "out" / "tasks").iterdir())
+    time.sleep(1.0)
+    mine = []
+    for proc in Path("/proc").iterdir():
+        try:
+            if proc.name.isdigit() and str(path) in (proc / "cmdline").read_text().replace("\0", " "):
+                mine.append(proc.name)
+        except OSError:
+            continue
+    assert mine == [], f"workers still running: {mine} (this process {os.getpid()})"
 
 
 # -- an exception in the pre-step is raised as what it is ------------------------------------------------
