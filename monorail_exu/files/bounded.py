@@ -125,6 +125,27 @@ def read_limited(path: str | os.PathLike, label: str, error: type[Exception], *,
     return data
 
 
+def read_head(path: str | os.PathLike, label: str, error: type[Exception], *, max_bytes: int,
+              what: str = "file") -> bytes:
+    """The first ``max_bytes`` bytes (or fewer) of a regular file, whatever its size.
+
+    Devices, named pipes, sockets and folders are refused as by :func:`read_limited`.
+    """
+    refuse_irregular(path, label, error, what)
+    try:
+        fd = os.open(path, os.O_RDONLY | getattr(os, "O_NONBLOCK", 0))
+    except OSError as exc:
+        raise error(f"{label}: cannot read ({exc.strerror or exc})") from None
+    with os.fdopen(fd, "rb") as fh:
+        current = os.fstat(fd)
+        if not stat.S_ISREG(current.st_mode):
+            raise _irregular(label, current.st_mode, what, error)
+        try:
+            return fh.read(max_bytes)
+        except OSError as exc:
+            raise error(f"{label}: cannot read ({exc.strerror or exc})") from None
+
+
 def _too_large(label: str, size: int, limit: int, what: str, error: type[Exception], grew: bool = False):
     got = f"more than {_size_text(limit)}" if grew else _size_text(size)
     return error(f"{label}: {got}, larger than the {_size_text(limit)} a {what} may have")

@@ -69,20 +69,3 @@ class YamlProblem(Exception):
     def __init__(self, line: int | None, column: int | None, problem: str, duplicate: bool):
         super().__init__(problem)
         self.line, self.column, self.problem, self.duplicate = line, column, problem, duplicate
-
-
-def parse_yaml(text: str):
-    """The data of a YAML text (safe types, no key given twice in one mapping).
-
-    Raises
-    ------
-    YamlProblem
-        On a duplicate key or a syntax error.
-    """
-    try:
-        return yaml.load(text, Loader=UniqueKeyLoader)
-    except yaml.YAMLError as exc:
-        mark = getattr(exc, "problem_mark", None)
-        line, column = (mark.line + 1, mark.column + 1) if mark is not None else (None, None)
-        problem = getattr(exc, "problem", None) or str(exc)
-        raise YamlProblem(line, column, problem, isinstance(exc, DuplicateKeyError)) from None

@@ -22,6 +22,7 @@ import yaml
 from monorail_exu import __version__
 from monorail_exu.errors import CaseError, UsageError
 from monorail_exu.files.atomic import atomic_write_text, output_error
+from monorail_exu.files.bounded import read_head
 from monorail_exu.files.inputs import case_inputs
 from monorail_exu.files.locks import FileLock, holder, try_lock
 from monorail_exu.files.plain import plain, write_yaml
@@ -52,6 +53,29 @@ def default_study_out(study: Study) -> Path:
     return Path("results") / study.name
 
 
+#: The bytes of a results folder's ``study.resolved.yaml`` read for its study's name (the
+#: document starts with ``format`` and ``name``, :func:`resolved_document`).
+MARKER_HEAD_BYTES = 4096
+
+
+def study_name_of(marker: Path) -> str | None:
+    """The ``name`` of the study a results folder's ``study.resolved.yaml`` belongs to, read
+    from its first :data:`MARKER_HEAD_BYTES` bytes (whatever the file's size or content);
+    None where it names none there."""
+    try:
+        head = read_head(marker, str(marker), CaseError, max_bytes=MARKER_HEAD_BYTES, what="study marker")
+    except CaseError:
+        return None
+    for line in head.decode("utf-8", "replace").splitlines():
+        if line.startswith("name:"):
+            try:
+                value = yaml.safe_load(line[len("name:"):])
+            except yaml.YAMLError:
+                return None
+            return value if isinstance(value, str) else None
+    return None
+
+
 def check_study_folder(out: Path, study: Study) -> None:
     """An existing results folder is reused, unless it belongs to another study.
 
@@ -70,10 +94,7 @@ def check_study_folder(out: Path, study: Study) -> None:
             raise UsageError(f"--out {out}: holds files that are not a study's results ({', '.join(foreign[:3])}"
                              f"{', ...' if len(foreign) > 3 else ''}); choose another folder")
     if marker.is_file():
-        try:
-            other = (yaml.safe_load(marker.read_text(encoding="utf-8")) or {}).get("name")
-        except (yaml.YAMLError, OSError, AttributeError):
-            other = None
+        other = study_name_of(marker)
         if other is not None and other != study.name:
             raise CaseError(f"{out}: holds the results of study '{other}', not '{study.name}' "
                             f"(choose another --out)")
