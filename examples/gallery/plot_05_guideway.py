@@ -27,7 +27,6 @@ for name, run in runs.items():
 # Every crossed span at mid-span: the deflection against the L/800 limit and the deck's
 # accelerations (the run's own figure, `plots/run_55kmh_guideway.png` of `monorail-exu run`).
 fig = plot_guideway(runs["flexible"].guideway, 22.0, title="55 km/h")
-fig
 
 # %%
 # The car body's front vertical acceleration spectrum on both beams: the line at v / C.

@@ -77,3 +77,11 @@ def conclusions_table(inputs: dict[str, dict]) -> list[dict]:
                 continue
             rows.append({"conclusion": text, "reading": label, "verdict": v[k][0], "evidence": v[k][1]})
     return rows
+
+
+def variant_verdicts(inputs: dict[str, dict]) -> dict[str, dict[str, str]]:
+    """Every conclusion's verdict under every ``<reading>+<variant>`` of ``inputs`` (from
+    :func:`verdict_inputs`), changed or not: label -> conclusion key -> verdict."""
+    return {label: {k: v[0] for k, v in all_verdicts(d["rise"], d["sweeps"], d["wavelength_m"],
+                                                      d["circumference_m"]).items()}
+            for label, d in inputs.items() if "+" in label}

@@ -83,6 +83,11 @@ class ModelVariant:
     same_car_at_line: bool = False
 
 
+#: The flexible guideway of the ``guideway_22m`` variant (cases/chongqing_guideway.yaml's).
+GUIDEWAY_22M = {"span_m": 22.0, "section": "chongqing-pc-22m", "support": "simply_supported",
+                "damping_ratio": 0.02, "modes_up_to_hz": 50.0}
+
+
 def _relaxation(sigma_m: float) -> dict:
     """``relaxation_length`` (m) of the driving, guide and stabilizing tyres."""
     return {f"overrides.{tyre}.relaxation_length": sigma_m
@@ -98,10 +103,22 @@ MODEL_VARIANTS = (
     ModelVariant("relaxation_0.5m", _relaxation(0.5), "relaxation length 0.5 m of every tyre's slip forces"),
     ModelVariant("radius_gain_0.3", {"overrides.driving_tyre.effective_radius_gain": 0.3},
                  "effective rolling radius gain 0.3 (driving_tyre.effective_radius_gain)"),
+    ModelVariant("guideway_22m", {"track.guideway": GUIDEWAY_22M},
+                 "a flexible guideway: simply supported 22 m spans of the Chongqing PC section (track.guideway, "
+                 "first vertical bending mode 5.24 Hz, 2 % modal damping)"),
 )
 #: The readings the modelling variants are evaluated under (deterministic readings:
 #: a variant's verdicts would otherwise cost a seed sweep each).
 VARIANT_READINGS = ("in_phase", "track_fixed")
+
+
+def model_variants(sweep_mode: str) -> tuple[ModelVariant, ...]:
+    """The modelling variants a reproduction runs: every one in the time domain; in the linear
+    path of ``--quick``, which holds no contact moving along a bending span, those without a
+    ``track.guideway``."""
+    if sweep_mode == "time":
+        return MODEL_VARIANTS
+    return tuple(v for v in MODEL_VARIANTS if "track.guideway" not in v.changes)
 
 
 def reading(name: str) -> Reading:

@@ -6,7 +6,7 @@ from __future__ import annotations
 import math
 
 from monorail_exu.config.case import Case
-from monorail_exu.paper.readings import MODEL_VARIANTS, READINGS, VARIANT_READINGS
+from monorail_exu.paper.readings import READINGS, VARIANT_READINGS, model_variants
 from monorail_exu.paper.settings import SPEEDS_KMH, Reproduction
 from monorail_exu.paper.verdicts import AGREES, CONCLUSIONS, CONSISTENT
 
@@ -167,11 +167,57 @@ def _rules_text(rep: Reproduction) -> list[str]:
     ]
 
 
+#: The modelling variant of a flexible guideway (:data:`~monorail_exu.paper.readings.MODEL_VARIANTS`).
+GUIDEWAY_VARIANT = "guideway_22m"
+
+
+def _guideway_text(rep: Reproduction) -> list[str]:
+    """The paragraph on the bending beam: per deterministic reading the worst speed and W on
+    the rigid and on the bending beam, and the verdicts of (3) and (4) on both (nothing where
+    the variant did not run: the linear path of ``--quick`` holds no bending span)."""
+    rows = [r for r in rep.tables["sensitivity"] if r["variant"] == GUIDEWAY_VARIANT]
+    if not rows:
+        return []
+    from monorail_exu.config.guideway import GuidewaySection
+    from monorail_exu.paper.readings import GUIDEWAY_22M
+    from monorail_exu.studies.guideway_figure import first_vertical_frequency_hz
+
+    f1 = first_vertical_frequency_hz(GuidewaySection(**GUIDEWAY_22M))
+    band = ", ".join(f"{f:.2f}" for f in rep.facts["oor_frequency_hz"].values())
+    verdicts = rep.facts.get("variant_verdicts", {})
+    base = {(r["conclusion"], r["reading"]): r["verdict"] for r in rep.tables["conclusions"]}
+    lines = ["", f"### A bending beam (`{GUIDEWAY_VARIANT}`)", "",
+             f"The same car on simply supported {GUIDEWAY_22M['span_m']:g} m spans of the Chongqing PC section",
+             f"(`track.guideway`; first vertical bending mode {f1:.2f} Hz, beside the out-of-round line at {band} Hz",
+             "at 40-70 km/h) against the rigid beam, under each deterministic reading:", ""]
+    for name in VARIANT_READINGS:
+        mine = sorted((r for r in rows if r["reading"] == name), key=lambda r: r["speed_kmh"])
+        if not mine:
+            continue
+        worst_rigid = max(mine, key=lambda r: r["reference_sperling"])["speed_kmh"]
+        worst_beam = max(mine, key=lambda r: r["sperling_with_oor"])["speed_kmh"]
+        w = ", ".join(f"{r['reference_sperling']:.2f} → {r['sperling_with_oor']:.2f} at {r['speed_kmh']:g}"
+                      for r in mine)
+        line = ", ".join(f"{r['amplitude_change_pct']:+.0f} % at {r['speed_kmh']:g}" for r in mine)
+        label = f"{name}+{GUIDEWAY_VARIANT}"
+        said = []
+        for key in ("3", "4", "2", "6"):
+            text = CONCLUSIONS[key]
+            rigid, beam = base.get((text, name)), verdicts.get(label, {}).get(key)
+            if rigid and beam:
+                said.append(f"{text}: {rigid} on the rigid beam, {beam} on the bending one")
+        worst = (f"the worst speed stays {worst_rigid:g} km/h" if worst_rigid == worst_beam else
+                 f"the worst speed moves from {worst_rigid:g} to {worst_beam:g} km/h")
+        lines.append(f"- `{name}`: vertical W (front floor, rigid → bending beam) {w} km/h; {worst}; the "
+                     f"car-body line changes by {line} km/h. " + "; ".join(said) + ".")
+    return lines
+
+
 def readings_sections(rep: Reproduction) -> list[str]:
     """Markdown lines of the leading sections."""
     rows = rep.tables["conclusions"]
     f = rep.facts["readings"]
-    variants = ", ".join(f"`{v.name}` ({v.description})" for v in MODEL_VARIANTS)
+    variants = ", ".join(f"`{v.name}` ({v.description})" for v in model_variants(rep.settings.sweep_mode))
     lines = [
         "## The study's conclusions under every reading (`conclusions.csv`)",
         "",
@@ -201,6 +247,7 @@ def readings_sections(rep: Reproduction) -> list[str]:
     lines += [f"| `{r['reading']}` | {r['variant']} | {r['speed_kmh']:g} km/h | {r['carbody_front_z_amplitude']:.3f} | "
               f"{r['reference_amplitude']:.3f} | {r['amplitude_change_pct']:+.0f} % | {r['sperling_with_oor']:.2f} | "
               f"{r['reference_sperling']:.2f} |" for r in rep.tables["sensitivity"]]
+    lines += _guideway_text(rep)
     seg = rep.tables["sperling_segments"]
     long_s = seg[0]["long_segment_s"]
     bias = {r["speed_kmh"]: r["line_bias_5s_pct"] for r in seg}

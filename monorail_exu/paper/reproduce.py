@@ -25,7 +25,7 @@ from monorail_exu.files.measurement import write_measurement
 from monorail_exu.files.plain import write_json
 from monorail_exu.files.results import check_target, staged_folder
 from monorail_exu.files.tables import write_columns, write_rows
-from monorail_exu.paper.conclusions import conclusions_table, verdict_inputs
+from monorail_exu.paper.conclusions import conclusions_table, variant_verdicts, verdict_inputs
 from monorail_exu.paper.field_test import synthetic_field_test
 from monorail_exu.paper.figures import (
     fig02_irregularity,
@@ -157,7 +157,9 @@ def _reproduce(out: Path, settings: Settings, force: bool) -> Reproduction:
     log.info("modelling variants (%s)", settings.sweep_mode)
     rep.variants = variant_sweeps(settings)
     rep.tables["sensitivity"] = sensitivity_table(rep.tables["fig12_readings"], rep.variants)
-    rep.tables["conclusions"] = conclusions_table(verdict_inputs(rep))
+    inputs = verdict_inputs(rep)
+    rep.tables["conclusions"] = conclusions_table(inputs)
+    rep.facts["variant_verdicts"] = variant_verdicts(inputs)
     collect_facts(rep, case)
     log.info("figures, tables and the diagnosis of the synthetic field test")
 

@@ -16,7 +16,7 @@ from monorail_exu.paper.reading_sweeps import (
     fig12_summary,
     per_seed_rises,
 )
-from monorail_exu.paper.readings import MODEL_VARIANTS, VARIANT_READINGS, ModelVariant, reading
+from monorail_exu.paper.readings import VARIANT_READINGS, ModelVariant, model_variants, reading
 from monorail_exu.paper.settings import SPEEDS_KMH, Settings, base_case
 from monorail_exu.paper.sweep_keys import reservoir_changes, sweep_changes
 
@@ -54,7 +54,8 @@ def _one_speed(settings: Settings, vehicle: Vehicle, variant: ModelVariant, name
 
 
 def variant_sweeps(settings: Settings) -> dict[str, dict]:
-    """Each modelling variant under :data:`VARIANT_READINGS`.
+    """Each modelling variant (:func:`~monorail_exu.paper.readings.model_variants`) under
+    :data:`VARIANT_READINGS`.
 
     Returns
     -------
@@ -65,7 +66,7 @@ def variant_sweeps(settings: Settings) -> dict[str, dict]:
     """
     vehicle = base_case(settings).vehicle
     out = {}
-    for variant in MODEL_VARIANTS:
+    for variant in model_variants(settings.sweep_mode):
         for name in VARIANT_READINGS:
             seeds, sweeps, changes = [], {key: {} for key in VARIANT_KEYS}, {}
             for v in SPEEDS_KMH:
@@ -85,4 +86,4 @@ def variant_task_count(settings: Settings) -> int:
     """Tasks (one case at one speed) of the variants, an upper bound (points that cannot be
     built are left out)."""
     per_speed = 2 + len(VARIANT_KEYS) * len(VARIANT_SCALINGS)
-    return len(MODEL_VARIANTS) * len(VARIANT_READINGS) * per_speed * len(SPEEDS_KMH)
+    return len(model_variants(settings.sweep_mode)) * len(VARIANT_READINGS) * per_speed * len(SPEEDS_KMH)
