@@ -13,8 +13,9 @@ line, naming the file and the key:
 - a wheel out-of-round ``amplitude_mm`` below :data:`SMALL_AMPLITUDE_MM` (a value given
   in metres: 0.006 for 6 mm).
 
-:func:`case_slips` is what ``load_case`` logs (once per case file and ``--set``; the
-variants a study or the diagnosis builds from it are not checked again);
+:func:`case_slips` is what ``load_case`` logs (once per case file and ``--set``), and
+``load_study`` for each of a study's variants where it adds a slip to its base case's
+(:func:`monorail_exu.studies.spec.variant_slips`; the diagnosis's own variants are not checked);
 :func:`vehicle_slips` is what ``validate`` logs for a vehicle file.
 """
 from __future__ import annotations

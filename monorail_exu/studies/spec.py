@@ -35,6 +35,7 @@ PyYAML reads, takes ``1e5`` for a string.
 """
 from __future__ import annotations
 
+import logging
 import typing
 from pathlib import Path
 from typing import Any, Literal
@@ -42,6 +43,7 @@ from typing import Any, Literal
 from pydantic import Field
 
 from monorail_exu.config.case import CASE_FORMAT, Case, load_case
+from monorail_exu.config.plausibility import case_slips
 from monorail_exu.config.schema import Strict, read_yaml, validate_model
 from monorail_exu.errors import CaseError
 from monorail_exu.studies.study import STUDY_FORMAT, Study
@@ -52,6 +54,8 @@ from monorail_exu.studies.variants import (
     unique_labels,
     value_of,
 )
+
+log = logging.getLogger(__name__)
 
 #: Sections of a study file whose keys are dotted case or vehicle keys.
 KEY_SECTIONS = ("changes", "one_at_a_time", "grid")
@@ -205,6 +209,8 @@ def load_study(path: str | Path) -> Study:
     varied = list(spec.one_at_a_time) + [k for k in spec.grid if k not in spec.one_at_a_time]
     for variant, case in zip(variants, cases):
         variant["parameters"] = {k: value_of(case, k) for k in varied}
+    for line in variant_slips(base, variants, cases, src):
+        log.warning(line)
     resolved_spec = spec.model_dump(mode="json")
     resolved_spec["name"] = spec.name or path.stem
     resolved_spec["speeds_kmh"] = speeds
@@ -212,6 +218,21 @@ def load_study(path: str | Path) -> Study:
                  mode=spec.mode, description=spec.description, source=src, varied_keys=varied,
                  one_at_a_time_keys=list(spec.one_at_a_time), spec=resolved_spec, cases=cases,
                  figures=list(spec.figures))
+
+
+def variant_slips(base: Case, variants: list[dict], cases: list[Case], src: str) -> list[str]:
+    """The user's slips (:func:`~monorail_exu.config.plausibility.case_slips`) that a study's
+    variants add to its base case's, one line each, naming the study file and the variant:
+    ``study.yaml: variant 'overrides.air_spring.vertical_stiffness=450': air_spring...``."""
+    told = set(case_slips(base))
+    out = []
+    for variant, case in zip(variants, cases):
+        for line in case_slips(case):
+            if line in told:
+                continue
+            told.add(line)
+            out.append(f"{src}: variant '{variant['label']}': {line.split(': ', 1)[1]}")
+    return out
 
 
 def _figure_problems(spec: StudyModel, cases: list[Case], src: str) -> list[str]:

@@ -117,3 +117,37 @@ def test_command_line_shows_one_warning_line_per_slip(tmp_path, capsys):
     assert main(["modes", str(case), "--json"]) == 0
     out = capsys.readouterr()
     assert len(out.err.splitlines()) == 2 and out.err.startswith(f"warning: {path}: air_spring.vertical_stiffness: ")
+
+
+def test_a_study_s_variants_are_checked_for_slips_too(tmp_path, caplog):
+    """A unit slip in a study's variants (an air-spring stiffness of 450, a car-body mass scaled
+    to 5 %, an amplitude in metres) warns once per variant, naming the study file and the variant;
+    the variants of the committed Fig. 14 study (20-200 %) warn nothing."""
+    import logging
+
+    from monorail_exu.studies.spec import load_study
+    from tests.conftest import CASES
+
+    path = tmp_path / "slips.yaml"
+    path.write_text(f"""format: monorail-study/1
+name: slips
+base: {CASES / "chongqing_oor.yaml"}
+speeds_kmh: [60]
+one_at_a_time:
+  overrides.air_spring.vertical_stiffness: [450.0, 450000.0]
+  scale.car_body.mass: [0.05, 1.0]
+  wheels.out_of_round[0].amplitude_mm: [0.006, 6.0]
+""")
+    with caplog.at_level(logging.WARNING, logger="monorail_exu"):
+        load_study(path)
+    said = [r.getMessage() for r in caplog.records if r.name == "monorail_exu.studies.spec"]
+    assert any(m.startswith(f"{path}: variant 'overrides.air_spring.vertical_stiffness=450': "
+                            "air_spring.vertical_stiffness: 450 is 1/889 of the reference") for m in said), said
+    assert any(m.startswith(f"{path}: variant 'scale.car_body.mass=0.05': car_body.mass: 1150 is 1/20") for m in said)
+    assert any(m.startswith(f"{path}: variant 'wheels.out_of_round[0].amplitude_mm=0.006': "
+                            "wheels.out_of_round[0].amplitude_mm: 0.006 mm") for m in said)
+    assert not any("=450000'" in m or "=1'" in m or "=6'" in m for m in said)
+    caplog.clear()
+    with caplog.at_level(logging.WARNING, logger="monorail_exu"):
+        load_study(CASES / "studies" / "fig14_scaling.yaml")
+    assert [r.getMessage() for r in caplog.records if r.name == "monorail_exu.studies.spec"] == []
