@@ -423,8 +423,9 @@ def _make_pre_step(model: Model, record: bool):
     force = np.zeros(tyres.n_q)
     model.force_vector = force
     # the state is at the end of the previous call's step, unless that step was
-    # rejected and is now retried with a smaller one (t not beyond the last call)
-    clock = np.zeros(2)
+    # rejected and is now retried with a smaller one (t not beyond the last call);
+    # and the grid row the last call recorded
+    clock = np.array([0.0, 0.0, -1.0])
     next_report = [1.0]
     # on a flexible guideway the beam's step wraps the tyre kernel's (guideway/coupling.py)
     coupled = (None if model.guideway is None else

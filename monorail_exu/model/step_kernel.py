@@ -326,6 +326,27 @@ def _fiala(fc, ic, f_n, tan_a, kappa, f_s, f_x):
 
 
 @njit(cache=True)
+def _fill_skipped_rows(record, last, i, n):
+    """Rows of the grid between the last call's row ``last`` and this call's ``i`` that no call
+    wrote, linearly interpolated between the two.
+
+    After a rejected step the solver retries a shorter one and then lengthens it again, so
+    that its steps end between grid times and ``rint(t / step)`` can jump a row (``t`` at
+    4.5 and 5.5 steps: rows 4 and 6). Such a row kept a zero normal force (a false lift-off)
+    or what the rejected step's diverging state wrote there; a retried step never reaches
+    beyond the rejected one, so every row a rejected step wrote is written again, by a call
+    or by this fill, once the run passes it.
+    """
+    if last < 0 or i <= last + 1:
+        return
+    for j in range(last + 1, i):
+        w = (j - last) / (i - last)
+        for r in range(record.shape[0]):
+            for k in range(n):
+                record[r, j, k] = (1.0 - w) * record[r, last, k] + w * record[r, i, k]
+
+
+@njit(cache=True)
 def tyre_step(q_all, qd_all, qdd_all, t, clock, fc, ic, table, force, record):
     """One step's tyre work: set ``force`` (the element's force vector) for the step ending at ``t``.
 
@@ -335,9 +356,10 @@ def tyre_step(q_all, qd_all, qdd_all, t, clock, fc, ic, table, force, record):
         The system's ODE2 coordinates, velocities and accelerations at the start of the step.
     t : float
         End of the step, s (Exudyn's pre-step time).
-    clock : ndarray, shape (2,)
-        Time of the last call and the time of the state then, s; updated here (a retried,
-        smaller step comes with t not beyond the last call's).
+    clock : ndarray, shape (3,)
+        Time of the last call and the time of the state then, s, and the grid row the last
+        call recorded (-1 before any); updated here (a retried, smaller step comes with t not
+        beyond the last call's; :func:`_fill_skipped_rows`).
     fc, ic : ndarray
         Packed constants (:func:`pack_step_constants`).
     table : ndarray, shape (n_t, 2 n), (n_t, 3 n + n_d), (n_t, 2 n + 3) or (n_t, 3 n + n_d + 3)
@@ -443,3 +465,5 @@ def tyre_step(q_all, qd_all, qdd_all, t, clock, fc, ic, table, force, record):
                     record[3, i, k] = -f_rr[k]
                 for j in range(nd):
                     record[3, i, ic[drv + j]] = f_x[j]
+            _fill_skipped_rows(record, int(clock[2]), i, n)
+            clock[2] = i

@@ -61,7 +61,7 @@ def step_at_random_state(tyres, rng, trial, time, floats, ints, table, force, re
     q, qd, qdd = random_state(tyres, rng)
     t = float(rng.uniform(0.0, time[-1])) if trial % 2 else float(time[trial % N_T])
     t_n = t - STEP * rng.uniform(0.2, 1.0)
-    clock = np.array([t_n, t_n])
+    clock = np.array([t_n, t_n, -1.0])
     pad = rng.normal(size=3)
     tyre_step(np.concatenate([pad, q]), np.concatenate([pad, qd]), np.concatenate([pad, qdd]), t, clock,
               floats, ints, table, force, record)
@@ -145,7 +145,7 @@ def test_a_retried_step_restarts_from_the_state_time():
     table = np.zeros((N_T, 2 * tyres.n))
     q, qd, qdd = random_state(tyres, np.random.default_rng(3))
     first, retried = np.zeros(tyres.n_q), np.zeros(tyres.n_q)
-    clock = np.array([0.010, 0.008])
+    clock = np.array([0.010, 0.008, -1.0])
     tyre_step(q, qd, qdd, 0.012, clock, floats, ints, table, first, np.zeros((2, 1, 1)))   # h = 2 ms
     tyre_step(q, qd, qdd, 0.011, clock, floats, ints, table, retried, np.zeros((2, 1, 1)))  # retry, h = 1 ms
     h = 0.011 - 0.010
@@ -154,6 +154,35 @@ def test_a_retried_step_restarts_from_the_state_time():
     expected = reference(tyres, K, C, q_p, qd_p, zero, zero, None, None)[0]
     assert np.max(np.abs(retried - expected)) <= 1e-10 * np.max(np.abs(expected))
     assert not np.allclose(first, retried)
+
+
+def test_a_rejected_step_leaves_no_row_of_the_record_unwritten():
+    """The calls of a run whose step at 10 ms was rejected, retried at 9 ms and then lengthened
+    again to 2 ms (9, 11, 13, 15 ms: rows rint(t / step) = 4, 6, 6, 8): every row up to the last
+    holds the static forces of the tyres in contact (the rejected call's lifted driving tyres at
+    row 5 are written over, rows 5 and 7 are filled between their neighbours): no false lift-off."""
+    tyres = tyre_set()
+    K, C = tyres.linearization()
+    floats, ints = pack_step_constants(tyres, np.hstack([tyres.force_matrix, K, C]), np.arange(tyres.n_q),
+                                       STEP, 0.0, [], False, N_T, True)
+    table = np.zeros((N_T, 2 * tyres.n))
+    record = np.zeros((2, N_T, tyres.n))
+    zero = np.zeros(tyres.n_q)
+    lifted = zero.copy()
+    lifted[[2, 8]] = 0.05                   # both bogies 50 mm up: every driving tyre off the beam
+    clock = np.array([0.0, 0.0, -1.0])
+    force = np.zeros(tyres.n_q)
+    calls = [(k * STEP, zero) for k in range(1, 5)] + [(0.010, lifted)] + [(t, zero) for t in
+                                                                           (0.009, 0.011, 0.013, 0.015)]
+    for t, q in calls:
+        tyre_step(q, zero, zero, t, clock, floats, ints, table, force, record)
+        if q is lifted:
+            assert np.all(record[0, 5, tyres.driving] == 0.0)    # what the rejected call wrote
+    static = record[0, 1]
+    assert np.all(static > 0)
+    for row in range(1, 9):
+        np.testing.assert_allclose(record[0, row], static, rtol=1e-12, err_msg=f"row {row}")
+    assert np.all(record[0, 9:] == 0.0) and clock[2] == 8
 
 
 @pytest.mark.parametrize("sigma, gain, method2, slip_input, variant, speeds", [
