@@ -18,7 +18,8 @@ __version__ = "0.3.0"
 
 #: Public name -> module that defines it (imported on first access).
 _LAZY = {
-    "run": "monorail_exu.api", "study": "monorail_exu.api",
+    "run": "monorail_exu.api", "study": "monorail_exu.api", "monitor": "monorail_exu.api",
+    "MonitorResult": "monorail_exu.monitoring.run", "synthesize_fleet": "monorail_exu.monitoring.synth_fleet",
     "RunResults": "monorail_exu.api", "StudyResults": "monorail_exu.api",
     "Case": "monorail_exu.config.case", "load_case": "monorail_exu.config.case",
     "Vehicle": "monorail_exu.config.vehicle", "load_vehicle": "monorail_exu.config.vehicle",

@@ -290,3 +290,25 @@ class StudyResults:
 
     def _repr_html_(self) -> str:
         return f"<pre>{html.escape(repr(self))}</pre>"
+
+
+def monitor(fleet: str | os.PathLike, out: str | os.PathLike, watch_mm: float | None = None,
+            alarm_mm: float | None = None, workers: int | None = None, scheduler: Any = None,
+            progress: bool = False):
+    """Watch a fleet's wheels from its in-service recordings (incremental: a rerun reads only what is new).
+
+    ``mx.monitor("fleet/", out="monitor/")`` returns a
+    :class:`~monorail_exu.monitoring.run.MonitorResult`: a short repr (wheel sets per state,
+    recordings analysed, reused and skipped), ``wheels`` and ``skipped`` as in
+    ``monitor.json``, and ``to_dataframe()``, one row per wheel set (the columns of
+    ``fleet.csv``).
+
+    Parameters
+    ----------
+    fleet, out, watch_mm, alarm_mm, workers, scheduler, progress
+        As :func:`monorail_exu.monitoring.run.monitor` (thresholds in mm).
+    """
+    from monorail_exu.monitoring.run import monitor as run_monitor
+
+    return run_monitor(fleet, out, watch_mm=watch_mm, alarm_mm=alarm_mm, workers=workers, scheduler=scheduler,
+                       progress=progress)

@@ -186,6 +186,7 @@ def build_parser() -> argparse.ArgumentParser:
 
     from monorail_exu.cli.diagnose import add_diagnose_parser
     from monorail_exu.cli.import_cmd import add_import_parser
+    from monorail_exu.cli.monitor import add_monitor_parser
     from monorail_exu.cli.reproduce import add_reproduce_parser
     from monorail_exu.cli.study import add_study_parser
     from monorail_exu.cli.synth import add_synth_parser
@@ -195,6 +196,7 @@ def build_parser() -> argparse.ArgumentParser:
     add_reproduce_parser(sub)
     add_synth_parser(sub)
     add_import_parser(sub)
+    add_monitor_parser(sub)
     return p
 
 

@@ -60,11 +60,16 @@ def _init_worker(parent_pid: int | None = None) -> None:
 OnResult = Callable[[Task, "dict | None", "str | None", str], None]
 
 
-def run_in_process(study: Study, tasks: list[Task], on_result: OnResult) -> None:
-    """Run tasks one after the other in this process."""
+def run_in_process(study: Study, tasks: list[Task], on_result: OnResult, function: Callable = run_task) -> None:
+    """Run tasks one after the other in this process.
+
+    ``function`` is the worker function (default :func:`~monorail_exu.studies.work.run_task`);
+    any job with ``task_args(task)`` and tasks with a ``key`` runs the same way (the fleet
+    monitor's recordings do).
+    """
     for task in tasks:
         try:
-            metrics = run_task(*study.task_args(task))
+            metrics = function(*study.task_args(task))
         except TaskError as exc:
             on_result(task, None, exc.message, exc.traceback_text)
         else:
@@ -106,7 +111,7 @@ def _error_of(exc: BaseException) -> tuple[str, str]:
 
 
 def _pool_round(study: Study, tasks: list[Task], on_result: OnResult, workers: int,
-                on_started: Callable[[], None]) -> tuple[set[str], bool]:
+                on_started: Callable[[], None], function: Callable = run_task) -> tuple[set[str], bool]:
     """Run tasks in one process pool; return the keys finished and whether the pool
     broke (a worker process died: crash, out of memory, killed)."""
     from concurrent.futures import ProcessPoolExecutor, as_completed
@@ -119,7 +124,7 @@ def _pool_round(study: Study, tasks: list[Task], on_result: OnResult, workers: i
     broken = False
     try:
         for task in tasks:
-            futures[executor.submit(run_task, *study.task_args(task))] = task
+            futures[executor.submit(function, *study.task_args(task))] = task
         on_started()
         for fut in as_completed(futures):
             task = futures[fut]
@@ -140,8 +145,8 @@ def _pool_round(study: Study, tasks: list[Task], on_result: OnResult, workers: i
 
 
 def run_pool(study: Study, tasks: list[Task], on_result: OnResult, workers: int,
-              on_started: Callable[[], None] = lambda: None) -> None:
-    """Run tasks on local worker processes.
+              on_started: Callable[[], None] = lambda: None, function: Callable = run_task) -> None:
+    """Run tasks on local worker processes (``function`` as in :func:`run_in_process`).
 
     If a worker process dies, the tasks not finished are run again in a new pool;
     when a round makes no progress, the first remaining task is run alone, and
@@ -157,7 +162,8 @@ def run_pool(study: Study, tasks: list[Task], on_result: OnResult, workers: int,
             on_started()
 
     while remaining:
-        finished, broken = _pool_round(study, remaining, on_result, min(workers, len(remaining)), started_once)
+        finished, broken = _pool_round(study, remaining, on_result, min(workers, len(remaining)), started_once,
+                                       function)
         remaining = [t for t in remaining if t.key not in finished]
         if not broken or not remaining:
             continue
@@ -165,7 +171,7 @@ def run_pool(study: Study, tasks: list[Task], on_result: OnResult, workers: int,
         if finished:
             continue
         suspect = remaining[0]
-        alone, broken = _pool_round(study, [suspect], on_result, 1, started_once)
+        alone, broken = _pool_round(study, [suspect], on_result, 1, started_once, function)
         if broken and not alone:
             on_result(suspect, None, "WorkerDied: the worker process running this task died "
                       "(crash in the solver, or out of memory)", "")
@@ -312,8 +318,9 @@ def _cluster_problem(client) -> str | None:
 
 
 def run_dask(study: Study, tasks: list[Task], on_result: OnResult, dask: DaskConnection,
-             no_worker_timeout_s: float | None = None) -> None:
-    """Run tasks on a Dask cluster (the connection stays open).
+             no_worker_timeout_s: float | None = None, function: Callable = run_task) -> None:
+    """Run tasks on a Dask cluster (the connection stays open; ``function`` as in
+    :func:`run_in_process`, sent by reference).
 
     A worker that dies while it runs a task is covered by the scheduler's own retry:
     the task runs again on another worker (or on the worker its nanny restarts), and
@@ -328,7 +335,7 @@ def run_dask(study: Study, tasks: list[Task], on_result: OnResult, dask: DaskCon
     futures: dict = {}
     try:
         for task in tasks:
-            futures[client.submit(run_task, *study.task_args(task), pure=False, retries=0)] = task
+            futures[client.submit(function, *study.task_args(task), pure=False, retries=0)] = task
         pending = set(futures)
         stalled_since = None
         while pending:

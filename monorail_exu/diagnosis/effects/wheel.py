@@ -436,8 +436,7 @@ def _wheel_fit(ctx: Context, effect: str, order: int, factors, P, J) -> Fit:
 
 def fit_wheel_oor(ctx: Context) -> Fit:
     """Order-1 out-of-round: pattern powers per bogie and rolling circumferences."""
-    factors, P, J = _scan_circumference(ctx, 1, refine_bogies=True)
-    return _wheel_fit(ctx, "wheel_oor", 1, factors, P, J)
+    return fit_wheel_order(ctx, 1)
 
 
 def fit_wheel_polygon(ctx: Context) -> Fit:
@@ -454,9 +453,25 @@ def fit_wheel_polygon(ctx: Context) -> Fit:
     if best is None:
         return Fit("wheel_polygon", {"order": 2, "amplitude_mm": 0.0, "bogie": "both"}, ctx.nuisance,
                    fit_objective=baseline_objective(ctx))
-    n = best[0]
-    factors, P, J = _scan_circumference(ctx, n, refine_bogies=True)
-    return _wheel_fit(ctx, "wheel_polygon", n, factors, P, J)
+    return fit_wheel_order(ctx, best[0])
+
+
+def fit_wheel_order(ctx: Context, order: int) -> Fit:
+    """One out-of-round order fitted as the catalogue fits it (the fleet monitor's estimator).
+
+    The rolling circumference scanned both bogies together and then bogie by bogie, the
+    pattern powers by bounded least squares, the complex pattern amplitudes coherently
+    (:func:`_scan_circumference`, :func:`_wheel_coherent`). ``order`` 1 is
+    :func:`fit_wheel_oor`'s fit, ``order`` >= 2 a polygon of that order.
+
+    Returns
+    -------
+    Fit
+        ``detail["equivalent_mm"]``: each bogie's in-phase equivalent runout of that
+        order, mm.
+    """
+    factors, P, J = _scan_circumference(ctx, order, refine_bogies=True)
+    return _wheel_fit(ctx, "wheel_oor" if order == 1 else "wheel_polygon", order, factors, P, J)
 
 def static_deflection_mm(case: Case, parameters: dict | None = None) -> tuple[float, float]:
     """``(0, static deflection)`` of the case's driving tyres under their static load, mm."""
