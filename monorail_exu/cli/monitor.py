@@ -54,7 +54,7 @@ def add_monitor_parser(subparsers) -> None:
                         "not named is round); default three trains")
     s.add_argument("--days", default="0,14,28,42", help="days of the recordings after --start (default 0,14,28,42)")
     s.add_argument("--start", default="2027-03-01T08:00:00+08:00", help="ISO 8601 time of day 0, with time zone")
-    s.add_argument("--duration-s", type=float, default=20.0, help="recorded length, s (default 20)")
+    s.add_argument("--duration-s", type=float, default=40.0, help="recorded length, s (default 40, at least 20)")
     s.add_argument("--seed", type=int, default=0, help="seed of everything random (default 0)")
     s.add_argument("--truth", metavar="FILE", help="write the truth (YAML) here; never inside the fleet")
     s.add_argument("--force", action="store_true", help="replace a non-empty fleet folder")

@@ -72,7 +72,7 @@ def runouts(wear: dict, days: float, seed: int, driving: list[str]) -> tuple[lis
 
 
 def synthesize_fleet(out, trains=DEFAULT_TRAINS, start: str = "2027-03-01T08:00:00+08:00",
-                     days=(0, 14, 28, 42), profiles=DEFAULT_PROFILES, duration_s: float = 20.0,
+                     days=(0, 14, 28, 42), profiles=DEFAULT_PROFILES, duration_s: float = 40.0,
                      seed: int = 0, channels=None, force: bool = False, progress: bool = False) -> dict:
     """Write a synthetic fleet folder; return its truth.
 
@@ -91,7 +91,8 @@ def synthesize_fleet(out, trains=DEFAULT_TRAINS, start: str = "2027-03-01T08:00:
         Speed profiles (``ramp:40-60``, ``braking:60-40``, ``wander:55``, or a constant
         speed), used in turn.
     duration_s : float
-        Recorded length, s (at least 10; the diagnosis's pieces need about 8 s each).
+        Recorded length, s (at least 20: the diagnosis's two halves of 10 s; at 40 s the
+        order-1 estimate of one recording is within about 10 % of the truth).
     seed : int
         Seed of everything random (each recording gets its own from it).
     channels : list of str, optional
