@@ -75,6 +75,7 @@ nav:
       - The import map: import-map.md
       - The measured-data format: measurement-format.md
       - The diagnosis's output: diagnosis-output.md
+      - Fleet monitoring: monitoring.md
       - "Python API: a tour": python-api.md
   - Examples: generated/gallery
   - Theory and verification:

@@ -183,3 +183,27 @@ def test_interrupted_and_resumed_on_two_workers_equals_one_uninterrupted_run(fle
     assert done.returncode == 0, done.stderr
     assert f"{len(DAYS) * len(TRAINS) - kept} recordings analysed, {kept} from the cache" in done.stdout
     assert json.loads((out / "monitor.json").read_text()) == json.loads((one_worker.out / "monitor.json").read_text())
+
+
+def test_synth_fleet_and_monitor_commands_with_the_default_thresholds(tmp_path, capsys):
+    """The two commands end to end: one recording of a wheel worn to 0.5 mm, the default
+    thresholds derived from ride comfort (their basis in monitor.json)."""
+    import yaml
+
+    from monorail_exu.cli.main import main
+
+    assert main(["synth-fleet", "--out", str(tmp_path / "fleet"), "--train", "T09:2:front=0.5/0.3", "--days", "0",
+                 "--duration-s", "40", "--truth", str(tmp_path / "truth.yaml"), "--quiet"]) == 0
+    truth = yaml.safe_load((tmp_path / "truth.yaml").read_text())
+    assert truth["recordings"][0]["equivalent_mm"] == {"front": 0.5, "rear": 0.0}
+    manifest = yaml.safe_load((tmp_path / "fleet" / truth["recordings"][0]["path"] / "manifest.yaml").read_text())
+    assert (manifest["train"], manifest["car"]) == ("T09", 2)
+    assert main(["monitor", str(tmp_path / "fleet"), "--out", str(tmp_path / "out"), "--workers", "1",
+                 "--quiet"]) == 0
+    out = capsys.readouterr().out
+    assert "2 wheel sets (0 alarm, 0 watch, 2 ok); 1 recordings analysed" in out
+    doc = json.loads((tmp_path / "out" / "monitor.json").read_text())
+    assert 0.5 < doc["thresholds"]["watch_mm"] < doc["thresholds"]["alarm_mm"] < 2.0
+    assert "Sperling" in doc["thresholds"]["basis"]
+    front = doc["wheels"][0]
+    assert front["bogie"] == "front" and abs(front["eccentricity_mm"] / 0.5 - 1) <= 0.25
