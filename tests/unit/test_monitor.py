@@ -133,3 +133,28 @@ def test_cli_monitor_bad_flag_and_missing_fleet_exit_2(tmp_path, capsys):
                  "--alarm-mm", "2"]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "fleet folder not found" in err[0]
+
+
+def test_histories_are_in_time_order_whatever_the_paths_and_say_why_a_number_is_missing(tmp_path):
+    from monorail_exu.monitoring.discover import Recording
+    from monorail_exu.monitoring.run import assemble
+
+    def result(front, rear_note=None):
+        rear = {"orders_mm": None, "note": rear_note} if rear_note else {"orders_mm": {"1": 0.1, "2": 0.0, "3": 0.0},
+                                                                        "note": None}
+        return {"cars": {"2": {"bogies": {"front": {"orders_mm": {"1": front, "2": 0.0, "3": 0.0}, "note": None},
+                                          "rear": rear}, "speed_kmh": [40.0, 60.0]}}}
+
+    recs = [Recording("a_late", tmp_path, "k1", "T1", 2, "2027-03-20T08:00:00+08:00"),
+            Recording("b_early", tmp_path, "k2", "T1", 2, "2027-03-01T08:00:00+08:00"),
+            Recording("c_middle", tmp_path, "k3", "T1", 2, "2027-03-10T01:00:00Z"),
+            Recording("d_short", tmp_path, "k4", "T1", 2, "2027-03-25T08:00:00+08:00")]
+    results = {"k1": result(0.9, "no channel above the rear bogie"), "k2": result(0.3), "k3": result(0.6),
+               "k4": {"cars": {"2": {"error": "run.csv: 12 s of data is too short"}}}}
+    doc = assemble("fleet", {"watch_mm": 0.8, "alarm_mm": 1.6, "basis": "given"}, recs, results, [], [])
+    front, rear = doc["wheels"]
+    assert [h["path"] for h in front["history"]] == ["b_early", "c_middle", "a_late", "d_short"]
+    assert front["eccentricity_mm"] == 0.9 and front["recordings"] == 4      # the latest with a number
+    assert front["history"][-1]["eccentricity_mm"] is None and "too short" in front["history"][-1]["note"]
+    assert rear["history"][2]["orders_mm"] is None and "rear bogie" in rear["history"][2]["note"]
+    assert front["trend_mm_per_30d"] > 0 and front["state"] == "watch"
