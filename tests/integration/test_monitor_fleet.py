@@ -207,3 +207,20 @@ def test_synth_fleet_and_monitor_commands_with_the_default_thresholds(tmp_path, 
     assert "Sperling" in doc["thresholds"]["basis"]
     front = doc["wheels"][0]
     assert front["bogie"] == "front" and abs(front["eccentricity_mm"] / 0.5 - 1) <= 0.25
+
+
+def test_on_a_dask_cluster_the_same_numbers(fleet, one_worker, tmp_path):
+    """Two recordings' results removed from a finished run's cache are computed again on a
+    Dask LocalCluster (two single-threaded worker processes): the same monitor.json."""
+    distributed = pytest.importorskip("distributed")
+    root, _ = fleet
+    out = tmp_path / "out"
+    shutil.copytree(one_worker.out, out)
+    results = sorted(p for p in (out / "recordings").glob("*.json") if p.name != "index.json")
+    for p in results[:2]:
+        p.unlink()
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cl, \
+            distributed.Client(cl) as client:
+        r = monitor(str(root / "fleet"), out, watch_mm=WATCH, alarm_mm=ALARM, scheduler=client)
+    assert (r.computed, r.reused) == (2, len(DAYS) * len(TRAINS) - 2)
+    assert json.loads((out / "monitor.json").read_text()) == json.loads((one_worker.out / "monitor.json").read_text())
