@@ -64,13 +64,13 @@ def estimate_runouts(measurement: Measurement, orders=ORDERS, baseline=None) -> 
         What the diagnosis refuses (too short for the Welch estimate, speeds outside the
         vehicle's range, no usable channel).
     """
-    import sys
+    import importlib
 
-    import monorail_exu.diagnosis.diagnose  # noqa: F401  (the module, not the function of that name)
     from monorail_exu.diagnosis.effects.fitting import Context
     from monorail_exu.diagnosis.effects.wheel import fit_wheel_order
 
-    steps = sys.modules["monorail_exu.diagnosis.diagnose"]
+    # the diagnosis's own steps (its module: the package exports the function of that name)
+    steps = importlib.import_module("monorail_exu.diagnosis.diagnose")
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         s = steps._setup(measurement, baseline)
