@@ -432,13 +432,15 @@ def _make_pre_step(model: Model, record: bool):
                model.guideway.step_function(floats, ints, table, inputs.u, inputs.ud, inputs.slip, force, recorded,
                                             clock))
 
+    state = [None, None, None]   # q, q', q'' of the system at the step's start
+
     def pre_step(mbs_, t):
         try:
+            state[:] = sd.GetODE2Coordinates(), sd.GetODE2Coordinates_t(), sd.GetODE2Coordinates_tt()
             if coupled is None:
-                tyre_step(sd.GetODE2Coordinates(), sd.GetODE2Coordinates_t(), sd.GetODE2Coordinates_tt(), t,
-                          clock, floats, ints, table, force, recorded)
+                tyre_step(state[0], state[1], state[2], t, clock, floats, ints, table, force, recorded)
             else:
-                coupled(sd.GetODE2Coordinates(), sd.GetODE2Coordinates_t(), sd.GetODE2Coordinates_tt(), t)
+                coupled(state[0], state[1], state[2], t)
             set_parameter(obj, "forceVector", force)
             model.last_time = t
             if t >= next_report[0] and model.progress is not None:
@@ -449,6 +451,7 @@ def _make_pre_step(model: Model, record: bool):
             raise
         return True
 
+    pre_step.state = state   # the step's start state as read, for a pre-step that follows (frame loads)
     if model.frame_object is None:
         return pre_step
     return _with_frame_loads(model, pre_step)
@@ -485,18 +488,18 @@ def _with_frame_loads(model: Model, tyre_pre_step):
             return True
 
         return pre_step
-    sd = model.mbs.systemData
     floats, ints = model.connector_constants
     rotation = model.connector_rotation
     loads = np.ascontiguousarray(table)
     force = np.zeros(loads.shape[1])
     clock = np.zeros(2)
 
+    state = tyre_pre_step.state   # the state the tyres' step read
+
     def turned_pre_step(mbs_, t):
         tyre_pre_step(mbs_, t)
         try:
-            connector_step(sd.GetODE2Coordinates(), sd.GetODE2Coordinates_t(), sd.GetODE2Coordinates_tt(), t,
-                           clock, floats, ints, loads, rotation, force)
+            connector_step(state[0], state[1], state[2], t, clock, floats, ints, loads, rotation, force)
             set_parameter(obj, "forceVector", force)
         except BaseException as exc:   # as in the tyres' pre-step
             model.pre_step_error = what_was_raised(exc)

@@ -140,53 +140,77 @@ def rotation_table(route, s_carbody, bogie_x: list[float], speed, fade=None) -> 
 
 
 @njit(cache=True)
-def _rx(a):
+def _rx_into(a, r, d):
+    """Rx(a) into ``r`` and its derivative d Rx / da into ``d`` (3 x 3 each)."""
     c, s = math.cos(a), math.sin(a)
-    return np.array([[1.0, 0.0, 0.0], [0.0, c, -s], [0.0, s, c]]), np.array([[0.0, 0.0, 0.0], [0.0, -s, -c],
-                                                                               [0.0, c, -s]])
+    r[:] = 0.0
+    d[:] = 0.0
+    r[0, 0], r[1, 1], r[1, 2], r[2, 1], r[2, 2] = 1.0, c, -s, s, c
+    d[1, 1], d[1, 2], d[2, 1], d[2, 2] = -s, -c, c, -s
 
 
 @njit(cache=True)
-def _rz(a):
+def _rz_into(a, r, d):
+    """Rz(a) into ``r`` and d Rz / da into ``d`` (3 x 3 each)."""
     c, s = math.cos(a), math.sin(a)
-    return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]]), np.array([[-s, -c, 0.0], [c, -s, 0.0],
-                                                                              [0.0, 0.0, 0.0]])
+    r[:] = 0.0
+    d[:] = 0.0
+    r[0, 0], r[0, 1], r[1, 0], r[1, 1], r[2, 2] = c, -s, s, c, 1.0
+    d[0, 0], d[0, 1], d[1, 0], d[1, 1] = -s, -c, c, -s
 
 
 @njit(cache=True)
-def _mm(a, b):
-    """3 x 3 matrix product (written out: no BLAS call for so small a product)."""
-    out = np.zeros((3, 3))
+def _mm_into(a, b, out):
+    """out = a b for 3 x 3 matrices (written out: no BLAS call, no allocation)."""
     for i in range(3):
         for j in range(3):
-            for k in range(3):
-                out[i, j] += a[i, k] * b[k, j]
-    return out
+            out[i, j] = a[i, 0] * b[0, j] + a[i, 1] * b[1, j] + a[i, 2] * b[2, j]
 
 
 @njit(cache=True)
-def _mv(a, x, transpose=False):
-    """a x or a^T x for a 3 x 3 matrix."""
-    out = np.zeros(3)
+def _scaled_into(f, a, out, add):
+    """out = f a, or out += f a with ``add``, for 3 x 3 matrices."""
     for i in range(3):
-        for k in range(3):
-            out[i] += (a[k, i] if transpose else a[i, k]) * x[k]
-    return out
+        for j in range(3):
+            out[i, j] = (out[i, j] if add else 0.0) + f * a[i, j]
+
+
+#: 3 x 3 work matrices of :func:`_faded_rotation_into`.
+_WORK_MATRICES = 10
 
 
 @njit(cache=True)
-def _faded_rotation(row, b):
-    """I + w (R - I) and its rate w' (R - I) + w R' of bogie b from one row of :func:`rotation_table`."""
-    w, wd, phi_c, phi_c_rate = row[0], row[1], row[2], row[3]
-    phi_b, phi_b_rate, dpsi, dpsi_rate = row[4 + 4 * b], row[5 + 4 * b], row[6 + 4 * b], row[7 + 4 * b]
-    xb, xb_d = _rx(phi_b)
-    z, z_d = _rz(dpsi)
-    xc, xc_d = _rx(-phi_c)
-    rotation = _mm(_mm(xb, z), xc)
-    rate = (phi_b_rate * _mm(_mm(xb_d, z), xc) + dpsi_rate * _mm(_mm(xb, z_d), xc)
-            - phi_c_rate * _mm(_mm(xb, z), xc_d))
-    excess = rotation - np.eye(3)
-    return np.eye(3) + w * excess, wd * excess + w * rate
+def _faded_rotation_into(row_a, row_b, w_b, b, excess, rate, work):
+    """R - I (faded: w (R - I)) and R' = w' (R - I) + w R_t' of bogie b into ``excess`` and ``rate``,
+    from the rows ``row_a`` and ``row_b`` of :func:`rotation_table` weighted 1 - w_b and w_b.
+
+    ``work``: :data:`_WORK_MATRICES` 3 x 3 matrices, overwritten.
+    """
+    def at(j):
+        return (1.0 - w_b) * row_a[j] + w_b * row_b[j]
+
+    w, wd, phi_c, phi_c_rate = at(0), at(1), at(2), at(3)
+    phi_b, phi_b_rate, dpsi, dpsi_rate = at(4 + 4 * b), at(5 + 4 * b), at(6 + 4 * b), at(7 + 4 * b)
+    xb, xb_d, z, z_d, xc, xc_d = work[0], work[1], work[2], work[3], work[4], work[5]
+    p, rot, tmp, term = work[6], work[7], work[8], work[9]
+    _rx_into(phi_b, xb, xb_d)
+    _rz_into(dpsi, z, z_d)
+    _rx_into(-phi_c, xc, xc_d)
+    _mm_into(xb, z, p)
+    _mm_into(p, xc, rot)
+    _mm_into(xb_d, z, tmp)
+    _mm_into(tmp, xc, term)
+    _scaled_into(phi_b_rate, term, rate, False)
+    _mm_into(xb, z_d, tmp)
+    _mm_into(tmp, xc, term)
+    _scaled_into(dpsi_rate, term, rate, True)
+    _mm_into(p, xc_d, term)
+    _scaled_into(-phi_c_rate, term, rate, True)
+    for i in range(3):
+        for j in range(3):
+            e = rot[i, j] - (1.0 if i == j else 0.0)
+            excess[i, j] = w * e
+            rate[i, j] = wd * e + w * rate[i, j]
 
 
 @njit(cache=True)
@@ -196,9 +220,12 @@ def relative_rotations(table, n_bogies):
     n_t = table.shape[0]
     rotation = np.empty((n_t, n_bogies, 3, 3))
     rate = np.empty((n_t, n_bogies, 3, 3))
+    work = np.empty((_WORK_MATRICES, 3, 3))
     for i in range(n_t):
         for b in range(n_bogies):
-            rotation[i, b], rate[i, b] = _faded_rotation(table[i], b)
+            _faded_rotation_into(table[i], table[i], 0.0, b, rotation[i, b], rate[i, b], work)
+            for a in range(3):
+                rotation[i, b, a, a] += 1.0
     return rotation, rate
 
 
@@ -272,40 +299,57 @@ def connector_step(q_all, qd_all, qdd_all, t, clock, fc, ic, loads, rotation, fo
         i1, w = i0 + 1, min(max(x - i0, 0.0), 1.0)
     for j in range(nq):
         force[j] = (1.0 - w) * loads[i0, j] + w * loads[i1, j]
-    row = (1.0 - w) * rotation[i0] + w * rotation[i1]
     excess = np.empty((n_b, 3, 3))   # R - I of each bogie, and R'
     rate = np.empty((n_b, 3, 3))
+    work = np.empty((_WORK_MATRICES, 3, 3))
     for b in range(n_b):
-        rot, rate[b] = _faded_rotation(row, b)
-        excess[b] = rot - np.eye(3)
-    u1 = np.empty(3)
-    u1d = np.empty(3)
-    u0 = np.empty(3)
-    u0d = np.empty(3)
+        _faded_rotation_into(rotation[i0], rotation[i1], w, b, excess[b], rate[b], work)
+    extra = np.empty(3)   # per connector: k (R - I) u_1 + c ((R - I) u_1' + R' u_1)
+    full = np.empty(3)    # and f, Exudyn's f_E plus the extra
     for m in range(n_c):
         b = ic[3 + nq + m]
         base = 1 + 15 * m
-        r1, r0 = fc[base:base + 3], fc[base + 3:base + 6]
-        k, c, o = fc[base + 6:base + 9], fc[base + 9:base + 12], fc[base + 12:base + 15]
         ob = 6 + 6 * b
-        t1, t1d = _cross(q[3:6], r1), _cross(qd[3:6], r1)
-        t0, t0d = _cross(q[ob + 3:ob + 6], r0), _cross(qd[ob + 3:ob + 6], r0)
+        ex, ra = excess[b], rate[b]
+        # the car-body point's and the bogie point's displacements (u = q + theta x r) and rates
+        r1x, r1y, r1z = fc[base], fc[base + 1], fc[base + 2]
+        r0x, r0y, r0z = fc[base + 3], fc[base + 4], fc[base + 5]
+        u1x = q[0] + q[4] * r1z - q[5] * r1y
+        u1y = q[1] + q[5] * r1x - q[3] * r1z
+        u1z = q[2] + q[3] * r1y - q[4] * r1x
+        v1x = qd[0] + qd[4] * r1z - qd[5] * r1y
+        v1y = qd[1] + qd[5] * r1x - qd[3] * r1z
+        v1z = qd[2] + qd[3] * r1y - qd[4] * r1x
+        u0x = q[ob] + q[ob + 4] * r0z - q[ob + 5] * r0y
+        u0y = q[ob + 1] + q[ob + 5] * r0x - q[ob + 3] * r0z
+        u0z = q[ob + 2] + q[ob + 3] * r0y - q[ob + 4] * r0x
+        v0x = qd[ob] + qd[ob + 4] * r0z - qd[ob + 5] * r0y
+        v0y = qd[ob + 1] + qd[ob + 5] * r0x - qd[ob + 3] * r0z
+        v0z = qd[ob + 2] + qd[ob + 3] * r0y - qd[ob + 4] * r0x
+        u1 = (u1x, u1y, u1z)
+        v1 = (v1x, v1y, v1z)
+        d = (u1x - u0x, u1y - u0y, u1z - u0z)
+        dd = (v1x - v0x, v1y - v0y, v1z - v0z)
         for a in range(3):
-            u1[a] = q[a] + t1[a]
-            u1d[a] = qd[a] + t1d[a]
-            u0[a] = q[ob + a] + t0[a]
-            u0d[a] = qd[ob + a] + t0d[a]
-        e = _mv(excess[b], u1)
-        ed = _mv(excess[b], u1d) + _mv(rate[b], u1)
-        extra = np.empty(3)
-        state_force = np.empty(3)
-        for a in range(3):
-            extra[a] = k[a] * e[a] + c[a] * ed[a]
-            state_force[a] = k[a] * (u1[a] - u0[a] - o[a]) + c[a] * (u1d[a] - u0d[a]) + extra[a]
-        on_carbody = -_mv(excess[b], state_force, True) - extra
-        m1, m0 = _cross(r1, on_carbody), _cross(r0, extra)
-        for a in range(3):
-            force[a] += on_carbody[a]
-            force[3 + a] += m1[a]
-            force[ob + a] += extra[a]
-            force[ob + 3 + a] += m0[a]
+            e = ex[a, 0] * u1[0] + ex[a, 1] * u1[1] + ex[a, 2] * u1[2]
+            ed = (ex[a, 0] * v1[0] + ex[a, 1] * v1[1] + ex[a, 2] * v1[2]
+                  + ra[a, 0] * u1[0] + ra[a, 1] * u1[1] + ra[a, 2] * u1[2])
+            k, c, o = fc[base + 6 + a], fc[base + 9 + a], fc[base + 12 + a]
+            extra[a] = k * e + c * ed
+            full[a] = k * (d[a] - o) + c * dd[a] + extra[a]
+        # on the car body: -(R - I)^T f - extra; its moment r_1 x that; the bogie's r_0 x extra
+        cx = -(ex[0, 0] * full[0] + ex[1, 0] * full[1] + ex[2, 0] * full[2]) - extra[0]
+        cy = -(ex[0, 1] * full[0] + ex[1, 1] * full[1] + ex[2, 1] * full[2]) - extra[1]
+        cz = -(ex[0, 2] * full[0] + ex[1, 2] * full[1] + ex[2, 2] * full[2]) - extra[2]
+        force[0] += cx
+        force[1] += cy
+        force[2] += cz
+        force[3] += r1y * cz - r1z * cy
+        force[4] += r1z * cx - r1x * cz
+        force[5] += r1x * cy - r1y * cx
+        force[ob] += extra[0]
+        force[ob + 1] += extra[1]
+        force[ob + 2] += extra[2]
+        force[ob + 3] += r0y * extra[2] - r0z * extra[1]
+        force[ob + 4] += r0z * extra[0] - r0x * extra[2]
+        force[ob + 5] += r0x * extra[1] - r0y * extra[0]
