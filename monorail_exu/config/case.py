@@ -115,6 +115,7 @@ class Case:
             problems.append(f"{src}: solver.step_s: {self.solver.step_s:g} s is too long (at most 0.01 s)")
         problems += self._memory_problems()
         problems += self._route_problems()
+        problems += self._train_problems()
         if self.track.guideway is not None:
             problems += guideway_problems(self.track.guideway, self.vehicle, f"{src}: track.guideway")
         if self.track.profile_csv is not None:
@@ -167,7 +168,8 @@ class Case:
         steps = (run.run_in_s + run.duration_s) / self.solver.step_s
         samples = run.duration_s * run.sample_rate_hz
         guideway = guideway_run_bytes(self.track.guideway, run, self.vehicle, steps, samples)
-        if steps * BYTES_PER_STEP + samples * BYTES_PER_SAMPLE + guideway <= MEMORY_BUDGET_BYTES:
+        cars = self.n_cars   # every car has its own sensors, tyres and inputs
+        if cars * (steps * BYTES_PER_STEP + samples * BYTES_PER_SAMPLE) + guideway <= MEMORY_BUDGET_BYTES:
             return []
         on_guideway = (f" and {guideway / 2**30:.3g} GiB for the guideway's modes and mid-span channels"
                        if guideway else "")
@@ -193,6 +195,49 @@ class Case:
             out.append(f"{src}: run.speed_profile[{i}]: {what} (at run.jerk_limit_m_s3 "
                        f"{self.run.jerk_limit_m_s3:g}), more than the driving tyres' adhesion allows, "
                        f"U_max g = {adhesion:.3g} m/s^2 (driving_tyre.friction)")
+        return out
+
+    # train ------------------------------------------------------------------------------
+    @property
+    def n_cars(self) -> int:
+        """Number of cars simulated: ``train.cars``, 1 without a train."""
+        return 1 if self.model.train is None else self.model.train.cars
+
+    @property
+    def train(self):
+        """The case's :class:`~monorail_exu.model.train.Train` (cars, spacing, coupler), or None for one car."""
+        if self.model.train is None:
+            return None
+        from monorail_exu.model.train import train_of
+
+        return train_of(self.vehicle, self.model.train)
+
+    def _train_problems(self) -> list[str]:
+        """What a train refuses: overlapping cars, out-of-round on a car beyond the train, and the features a
+        train does not run with yet (one line each)."""
+        src, t = self.source, self.model.train
+        cars = self.n_cars
+        out = [f"{src}: wheels.out_of_round[{i}].car: car {d.car} is beyond the "
+               + (f"train's cars 1-{cars} (train.cars)" if t is not None else "case's one car (no train section)")
+               for i, d in enumerate(self.wheels.out_of_round) if d.car is not None and d.car > cars]
+        if t is None:
+            return out
+        length = self.vehicle.car_body.length
+        if t.car_spacing_m is not None and t.car_spacing_m <= length:
+            out.append(f"{src}: train.car_spacing_m: {t.car_spacing_m:g} m is not more than the car body's length "
+                       f"{length:g} m (car_body.length): the cars would overlap")
+        slack = t.coupler.slack_mm if t.coupler.slack_mm is not None else self.vehicle.coupler.slack_mm
+        unsupported = [
+            ("track.route", any(seg.type != "straight" for seg in self.track.route), "a curved route"),
+            ("track.guideway", self.track.guideway is not None, "a flexible guideway"),
+            ("run.speed_profile", self.run.speed_profile is not None, "a speed profile (constant speeds only)"),
+            ("car_body.bending.enabled", self.vehicle.car_body.bending.enabled, "the car body's bending mode"),
+            ("air_spring.model", self.vehicle.air_spring.model == "reservoir", "reservoir air springs"),
+            ("train.coupler.slack_mm", slack > 0, "coupler slack (a free play above 0 mm)"),
+        ]
+        for key, present, what in unsupported:
+            if present:
+                out.append(f"{src}: {key}: a train (train.cars: {t.cars}) does not run with {what} yet")
         return out
 
     # route ------------------------------------------------------------------------------

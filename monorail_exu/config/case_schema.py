@@ -219,6 +219,11 @@ class WheelDefect(Strict):
         description="phase added to every tyre's track-fixed phase; only with `phase: "
                     'track_fixed` (refused otherwise)',
         json_schema_extra={'doc_default': 'none (0)'})
+    car: Annotated[int, Field(ge=1)] | None = Field(
+        None,
+        description='the car of a train (`train.cars`) whose tyres have it, 1-based, car 1 leading; '
+                    'every car when absent',
+        json_schema_extra={'doc_default': 'none (every car)'})
 
     @field_validator("phase", mode="wrap")
     @classmethod
@@ -397,6 +402,59 @@ class OutputSection(Strict):
         return value
 
 
+class TrainCoupler(Strict):
+    """The case's changes to the vehicle's ``coupler`` section (each key absent: the vehicle's value)."""
+
+    longitudinal_stiffness: NonNegative | None = Field(
+        None, description="draft gear stiffness along the train, N/m",
+        json_schema_extra={'doc_default': "the vehicle's `coupler` (1e7 for the reference car)"})
+    longitudinal_damping: NonNegative | None = Field(
+        None, description="draft gear damping along the train, N s/m",
+        json_schema_extra={'doc_default': "the vehicle's (8e4)"})
+    lateral_stiffness: NonNegative | None = Field(
+        None, description="lateral stiffness between the car ends, N/m",
+        json_schema_extra={'doc_default': "the vehicle's (2e5)"})
+    lateral_damping: NonNegative | None = Field(
+        None, description="lateral damping between the car ends, N s/m",
+        json_schema_extra={'doc_default': "the vehicle's (1e4)"})
+    vertical_stiffness: NonNegative | None = Field(
+        None, description="vertical stiffness between the car ends, N/m",
+        json_schema_extra={'doc_default': "the vehicle's (2e5)"})
+    vertical_damping: NonNegative | None = Field(
+        None, description="vertical damping between the car ends, N s/m",
+        json_schema_extra={'doc_default': "the vehicle's (1e4)"})
+    height: float | None = Field(
+        None, description="height of the couplers above the running surface, m",
+        json_schema_extra={'doc_default': "the vehicle's (0.9)"})
+    slack_mm: NonNegative | None = Field(
+        None, description="free play of the draft gear along the train, mm (no force within +-slack/2)",
+        json_schema_extra={'doc_default': "the vehicle's (0)"})
+
+
+#: Most cars a train may have (the longest straddle-monorail trains run 8 cars).
+MAX_TRAIN_CARS = 16
+
+
+class TrainSection(Strict):
+    """A train of identical cars of the case's vehicle, coupled end to end (:mod:`monorail_exu.model.train`)."""
+
+    cars: Annotated[int, Field(ge=1, le=MAX_TRAIN_CARS)] = Field(
+        description='number of cars of the case\'s vehicle, car 1 leading; every car is the full vehicle at its '
+                    'own track position, car k behind car 1 by (k − 1) · `car_spacing_m`; at most 16',
+        json_schema_extra={'doc_default': 'required'})
+    car_spacing_m: Positive | None = Field(
+        None, description='distance between the centres of two adjacent cars, m, more than the car body\'s '
+                          '`length`',
+        json_schema_extra={'doc_default': "`car_body.length` + `coupler.gap` of the vehicle (15.9 m)"})
+    coupler: TrainCoupler = Field(
+        default_factory=TrainCoupler,
+        description="the couplers between adjacent car-body ends (a spring-damper per axis at the middle of the "
+                    "gap, `docs/references.md` §16): `longitudinal_stiffness`, `longitudinal_damping`, "
+                    "`lateral_stiffness`, `lateral_damping`, `vertical_stiffness`, `vertical_damping`, `height`, "
+                    "`slack_mm`",
+        json_schema_extra={'doc_default': "the vehicle's `coupler` section"})
+
+
 class CaseModel(Strict):
     format: Literal["monorail-case/1"] = Field(
         description='`monorail-case/1`')
@@ -423,3 +481,8 @@ class CaseModel(Strict):
     run: RunSection
     solver: SolverSection = Field(default_factory=SolverSection)
     output: OutputSection = Field(default_factory=OutputSection)
+    train: TrainSection | None = Field(
+        None,
+        description="a train of `cars` cars of the vehicle with couplers between them (see **Trains**); the run "
+                    "files' channels are then prefixed `car<k>_` and metrics.json gains `train` per run",
+        json_schema_extra={'doc_default': 'none (one car)'})

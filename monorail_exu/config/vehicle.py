@@ -207,6 +207,30 @@ class RunningResistance(Strict):
     air_density: Positive = Field(1.2, description="density of the air, kg/m^3")
 
 
+class Coupler(Strict):
+    """The coupler between two cars of a train (:mod:`monorail_exu.model.train`): a spring-damper per axis
+    between the two car bodies' ends, at the middle of the gap between them; defaults and their
+    derivations in docs/references.md section 16 (estimates, not data-sheet values)."""
+
+    gap: Positive = Field(
+        0.4, description="gap between the car bodies of two coupled cars, m: the default car spacing (centre to "
+                         "centre) is car_body.length plus this (15.9 m for the reference car)")
+    height: float = Field(0.9, description="height of the coupler above the running surface, m")
+    longitudinal_stiffness: NonNegative = Field(
+        1.0e7, description="stiffness of the draft gear along the train, N/m")
+    longitudinal_damping: NonNegative = Field(
+        8.0e4, description="damping of the draft gear along the train, N s/m")
+    lateral_stiffness: NonNegative = Field(
+        2.0e5, description="lateral stiffness between the car ends (the coupler bar's centring), N/m")
+    lateral_damping: NonNegative = Field(1.0e4, description="lateral damping between the car ends, N s/m")
+    vertical_stiffness: NonNegative = Field(
+        2.0e5, description="vertical stiffness between the car ends (the coupler bar's support), N/m")
+    vertical_damping: NonNegative = Field(1.0e4, description="vertical damping between the car ends, N s/m")
+    slack_mm: NonNegative = Field(
+        0.0, description="free play of the draft gear along the train, mm: no longitudinal force while the two "
+                         "ends' relative displacement is within +-slack/2")
+
+
 class TrackBeam(Strict):
     width: Positive
     height: Positive
@@ -240,6 +264,7 @@ class Vehicle(Strict):
     stabilizing_tyre: StabilizingTyre
     track_beam: TrackBeam
     running_resistance: RunningResistance = Field(default_factory=RunningResistance)
+    coupler: Coupler = Field(default_factory=Coupler)
     mean_position_restraint_hz: Annotated[float, Field(gt=0, le=0.1)] = 0.005
 
     @field_validator("sensors")

@@ -22,6 +22,7 @@ from monorail_exu.files.measurement_format import (
     MEASUREMENT_FORMAT,
     SOURCE_RATE_KEY,
     SPEED_COLUMN,
+    car_channel,
     channel_sort_key,
     check_speed_samples,
     check_time,
@@ -101,9 +102,17 @@ def _check_speed_samples(r: Response, t: np.ndarray, label: str) -> np.ndarray |
     return v
 
 
-def _check_response(r: Response, label: str) -> tuple[np.ndarray, np.ndarray, list[str], np.ndarray | None]:
+def _train_channel_key(name: str) -> tuple[int, int, int, int]:
+    """Sort key of a channel of one car or of a train: car (0 without a prefix), body, place, axis."""
+    car, channel = car_channel(name)
+    return (car or 0, *channel_sort_key(channel))
+
+
+def _check_response(r: Response, label: str, train_cars: int | None = None
+                    ) -> tuple[np.ndarray, np.ndarray, list[str], np.ndarray | None]:
     """Validate a response for writing; return time, data matrix, channel order and the
-    per-sample speed (None for a constant speed)."""
+    per-sample speed (None for a constant speed). ``train_cars``: the manifest's (a train's
+    ``car<k>_`` channels need it and stay within it, the format's Trains section)."""
     start = r.metadata.get("start_position_m") if r.metadata else None
     if start is not None and (not is_number(start) or not math.isfinite(float(start))):
         raise MeasurementError(
@@ -120,16 +129,28 @@ def _check_response(r: Response, label: str) -> tuple[np.ndarray, np.ndarray, li
     bad = np.flatnonzero(~np.isfinite(t))
     if bad.size:
         raise MeasurementError(f"{label}: column 'time', sample {int(bad[0])}: non-finite value")
+    plain, prefixed = set(), set()
     for name in r.channels:
-        if not isinstance(name, str) or not is_channel_name(name):
+        parsed = car_channel(name) if isinstance(name, str) else None
+        if parsed is None or (parsed[0] is None and not is_channel_name(name)):
             raise MeasurementError(
                 f"{label}: column {name!r}: not a channel name <body>_<place>_<axis>"
             )
+        if parsed[0] is None:
+            plain.add(name)
+            continue
+        if train_cars is None or not 1 <= parsed[0] <= train_cars:
+            raise MeasurementError(f"{label}: column {name!r}: car {parsed[0]} is not among the train's cars "
+                                   f"(extra_manifest's train_cars: {train_cars})")
+        prefixed.add(parsed[1])
+    if plain & prefixed:
+        raise MeasurementError(f"{label}: channel {sorted(plain & prefixed)[0]} is named both with and without "
+                               "a car prefix")
     if not has_carbody_z(r.channels):
         raise MeasurementError(
             f"{label}: no carbody_*_z channel (channels: {', '.join(r.channels)})"
         )
-    order = sorted(r.channels, key=channel_sort_key)
+    order = sorted(r.channels, key=_train_channel_key)
     data = np.empty((t.size, len(order)))
     for c, name in enumerate(order):
         data[:, c] = _finite_column(r.channels[name], t, label, name)
@@ -224,7 +245,7 @@ def write_measurement(
                 f"got {speed!r}"
             )
     names = _run_file_names(runs)
-    prepared = [_check_response(r, name) for r, name in zip(runs, names)]
+    prepared = [_check_response(r, name, extra.get("train_cars")) for r, name in zip(runs, names)]
 
     manifest: dict[str, Any] = {"format": MEASUREMENT_FORMAT}
     if description is not None:

@@ -66,6 +66,7 @@ from monorail_exu.model.layout import (
 )
 from monorail_exu.model.step_kernel import pack_step_constants, tyre_step
 from monorail_exu.model.traction import holding_brake_damping, resistance_torques, spin_load_per_acceleration
+from monorail_exu.model.train import car_prefix
 from monorail_exu.model.tyres import RollingTyreSet
 
 log = logging.getLogger(__name__)
@@ -131,6 +132,15 @@ class Model:
     bogie_rotation_sensors: list = field(default_factory=list)
     # a flexible guideway (guideway/coupling.py): its modes integrated with the car, step by step
     guideway: object = None
+    # a train (model/train.py): its cars' nodes (one dict per car, as body_nodes) and couplers' force sensors
+    train: object = None
+    car_nodes: list = field(default_factory=list)
+    coupler_sensors: dict = field(default_factory=dict)   # (k, k + 1) -> sensor of the coupler's force
+
+    @property
+    def n_cars(self) -> int:
+        """Number of cars of the model (1 without a train)."""
+        return 1 if self.train is None else self.train.cars
 
     @property
     def step(self) -> float:
@@ -164,7 +174,7 @@ def build_model(vehicle: Vehicle, speed_kmh: float, inputs: TyreInputs, harmonic
                 radius_deviation: bool = False, ramp_s: float = 0.0, record_forces: bool = True,
                 tyre_specs=None, motion=None, frame_table: np.ndarray | None = None,
                 connector_rotation: np.ndarray | None = None, linear_only: bool = False,
-                guideway=None) -> Model:
+                guideway=None, train=None) -> Model:
     """Build and assemble the vehicle at one speed, in static equilibrium.
 
     Parameters
@@ -198,6 +208,11 @@ def build_model(vehicle: Vehicle, speed_kmh: float, inputs: TyreInputs, harmonic
     guideway : BeamCoupling, optional
         A flexible guideway (:class:`~monorail_exu.guideway.coupling.BeamCoupling`): its modes are
         integrated with the car in the pre-step and the tyre forces are recorded. None: the rigid beam.
+    train : Train, optional
+        A train (:class:`~monorail_exu.model.train.Train`): its cars, each the full vehicle with its bodies
+        at its own offset along x, coupled end to end; ``tyre_specs`` are then all cars' tyres
+        (:func:`~monorail_exu.model.train.train_tyres`) and the sensors and air springs are named
+        ``car<k>_<name>``. None: one car, named as ever.
     linear_only : bool
         Build only what the linearization reads (:mod:`monorail_exu.model.linearize`): the
         same bodies, connectors and tyre element, but no sensors and no pre-step, so the
@@ -211,20 +226,36 @@ def build_model(vehicle: Vehicle, speed_kmh: float, inputs: TyreInputs, harmonic
     mbs = SC.AddSystem()
     c_pos, b_pos = carbody_cog(vehicle), bogie_cogs(vehicle)
     cb = vehicle.car_body
-    nC, oC = _rigid_body(mbs, cb.mass, cb.inertia, c_pos, vehicle.gravity)
-    bogies = [_rigid_body(mbs, vehicle.bogie.mass, vehicle.bogie.inertia, p, vehicle.gravity) for p in b_pos]
-    bogie_nodes = [n for n, _ in bogies]
-    bogie_bodies = [o for _, o in bogies]
-    spring_sensors = _add_air_springs(mbs, vehicle, oC, bogie_bodies, with_sensors=not linear_only)
-    _add_traction_links(mbs, vehicle, oC, bogie_bodies)
-    _add_mean_position_restraint(mbs, vehicle, oC)
+    offsets = [0.0] if train is None else [float(x) for x in train.offsets]
+    prefixes = [""] if train is None else [car_prefix(k + 1) for k in range(train.cars)]
+    cars = []   # per car: car-body node and body, bogie nodes and bodies
+    spring_sensors = {}
+    for x, prefix in zip(offsets, prefixes):
+        shift = np.array([x, 0.0, 0.0])
+        nC, oC = _rigid_body(mbs, cb.mass, cb.inertia, c_pos + shift, vehicle.gravity)
+        bogies = [_rigid_body(mbs, vehicle.bogie.mass, vehicle.bogie.inertia, p + shift, vehicle.gravity)
+                  for p in b_pos]
+        cars.append({"carbody": nC, "carbody_body": oC, "bogies": [n for n, _ in bogies],
+                     "bogie_bodies": [o for _, o in bogies]})
+        spring_sensors.update(_add_air_springs(mbs, vehicle, oC, cars[-1]["bogie_bodies"],
+                                               with_sensors=not linear_only, prefix=prefix))
+        _add_traction_links(mbs, vehicle, oC, cars[-1]["bogie_bodies"])
+        _add_mean_position_restraint(mbs, vehicle, oC, shift)
+    nC, oC = cars[0]["carbody"], cars[0]["carbody_body"]
+    bogie_nodes = [n for car in cars for n in car["bogies"]]
+    cogs = np.vstack([b_pos + np.array([x, 0.0, 0.0]) for x in offsets]) if train is not None else b_pos
     specs = tyre_specs if tyre_specs is not None else tyre_layout(vehicle)
-    tyres = RollingTyreSet(specs, n_bogies=len(b_pos), cog=b_pos, speed=speed)
+    tyres = RollingTyreSet(specs, n_bogies=len(bogie_nodes), cog=cogs, speed=speed)
     oT, nS, K_lin, C_lin = _add_tyres(mbs, vehicle, tyres, bogie_nodes)
     bending = _add_bending_mode(mbs, vehicle, nC, bogie_nodes, not linear_only) if cb.bending.enabled else None
     reservoir = (add_reservoir_branches(mbs, vehicle, nC, bogie_nodes, bending)
                  if vehicle.air_spring.model == "reservoir" else None)
-    sensors = {} if linear_only else _add_sensors(mbs, vehicle, oC, bogie_bodies)
+    sensors = {}
+    if not linear_only:
+        for car, prefix in zip(cars, prefixes):
+            sensors.update(_add_sensors(mbs, vehicle, car["carbody_body"], car["bogie_bodies"], prefix))
+    coupler_sensors = _add_couplers(mbs, vehicle, train, cars, not linear_only) if train is not None else {}
+    bogie_nodes = cars[0]["bogies"]
     frame = _add_frame_loads(mbs, nC, bogie_nodes) if frame_table is not None else (None, None)
     turned = connector_rotation is not None and frame_table is not None and not linear_only
     bogie_rotations = [_rotation_sensor(mbs, n) for n in bogie_nodes] if turned else []
@@ -233,7 +264,8 @@ def build_model(vehicle: Vehicle, speed_kmh: float, inputs: TyreInputs, harmonic
     ltg = np.array(mbs.systemData.GetObjectLTGODE2(oT), dtype=int)
     model = Model(SC, mbs, vehicle, speed, tyres, oT, ltg, K_lin, C_lin, inputs, sensors, spring_sensors,
                   {"carbody": nC, "bogies": bogie_nodes, "spin": nS}, bending, list(harmonics),
-                  radius_deviation, ramp_s, reservoir=reservoir, motion=motion, guideway=guideway)
+                  radius_deviation, ramp_s, reservoir=reservoir, motion=motion, guideway=guideway, train=train,
+                  car_nodes=cars, coupler_sensors=coupler_sensors)
     model.frame_object, model.carbody_roll_sensor = frame
     model.frame_table = frame_table
     if turned:
@@ -248,8 +280,10 @@ def build_model(vehicle: Vehicle, speed_kmh: float, inputs: TyreInputs, harmonic
     return model
 
 
-def _add_air_springs(mbs, vehicle: Vehicle, carbody, bogie_bodies, with_sensors: bool = True) -> dict:
-    """Air springs, preloaded to carry the car body; returns their deflection sensors."""
+def _add_air_springs(mbs, vehicle: Vehicle, carbody, bogie_bodies, with_sensors: bool = True,
+                     prefix: str = "") -> dict:
+    """Air springs, preloaded to carry the car body; returns their deflection sensors (named ``prefix`` plus
+    the spring's name)."""
     c_pos, b_pos = carbody_cog(vehicle), bogie_cogs(vehicle)
     sensors = {}
     for conn in connectors(vehicle):
@@ -258,7 +292,7 @@ def _add_air_springs(mbs, vehicle: Vehicle, carbody, bogie_bodies, with_sensors:
         obj = _spring(mbs, bogie_bodies[conn.bogie], b_pos[conn.bogie], carbody, c_pos, conn.point,
                       conn.stiffness, conn.damping, offset=conn.offset)
         if with_sensors:
-            sensors[conn.name] = mbs.AddSensor(SensorObject(
+            sensors[prefix + conn.name] = mbs.AddSensor(SensorObject(
                 objectNumber=obj, outputVariableType=exu.OutputVariableType.Displacement,
                 storeInternal=True, writeToFile=False))
     return sensors
@@ -273,13 +307,35 @@ def _add_traction_links(mbs, vehicle: Vehicle, carbody, bogie_bodies) -> None:
                     conn.stiffness, conn.damping)
 
 
-def _add_mean_position_restraint(mbs, vehicle: Vehicle, carbody) -> None:
-    """A very soft restraint of the car's mean longitudinal position (far below 0.1 Hz)."""
+def _add_mean_position_restraint(mbs, vehicle: Vehicle, carbody, shift=None) -> None:
+    """A very soft restraint of the car's mean longitudinal position (far below 0.1 Hz); ``shift`` (m) is
+    the car's place in a train."""
     w_r = 2 * np.pi * vehicle.mean_position_restraint_hz
-    c_pos = carbody_cog(vehicle)
+    c_pos = carbody_cog(vehicle) if shift is None else carbody_cog(vehicle) + shift
     ground = mbs.AddObject(ObjectGround(referencePosition=[0.0, 0.0, 0.0]))
     _spring(mbs, ground, np.zeros(3), carbody, c_pos, c_pos, (vehicle.total_mass * w_r**2, 0.0, 0.0),
             (0.0, 0.0, 0.0))
+
+
+def _add_couplers(mbs, vehicle: Vehicle, train, cars: list[dict], with_sensors: bool) -> dict:
+    """The couplers of a train (:mod:`monorail_exu.model.train`): a Cartesian spring-damper between the car
+    bodies of each adjacent pair, car k's marker first, both at the middle of the gap between them.
+    Returns (k, k + 1) -> the sensor of its force (N, global axes; Exudyn's k e + c e' with e the
+    rear car's end less the front car's), or -1 without sensors."""
+    from monorail_exu.model.train import coupler_point, coupler_stiffness
+
+    c_pos = carbody_cog(vehicle)
+    stiffness, damping = coupler_stiffness(train)
+    out = {}
+    for k, k1 in train.couplers:
+        front, rear = cars[k - 1], cars[k1 - 1]
+        pos0 = c_pos + np.array([train.offsets[k - 1], 0.0, 0.0])
+        pos1 = c_pos + np.array([train.offsets[k1 - 1], 0.0, 0.0])
+        obj = _spring(mbs, front["carbody_body"], pos0, rear["carbody_body"], pos1, coupler_point(vehicle, train, k),
+                      stiffness, damping)
+        out[(k, k1)] = (mbs.AddSensor(SensorObject(objectNumber=obj, outputVariableType=exu.OutputVariableType.Force,
+                                                   storeInternal=True, writeToFile=False)) if with_sensors else -1)
+    return out
 
 
 def _add_tyres(mbs, vehicle: Vehicle, tyres: RollingTyreSet, bogie_nodes):
@@ -326,14 +382,15 @@ def _rotation_sensor(mbs, node) -> int:
                                     storeInternal=True, writeToFile=False))
 
 
-def _add_sensors(mbs, vehicle: Vehicle, carbody, bogie_bodies) -> dict:
-    """Acceleration sensors at the positions of the vehicle's ``sensors`` section."""
+def _add_sensors(mbs, vehicle: Vehicle, carbody, bogie_bodies, prefix: str = "") -> dict:
+    """Acceleration sensors at the positions of the vehicle's ``sensors`` section (named ``prefix`` plus the
+    sensor's name)."""
     c_pos, b_pos = carbody_cog(vehicle), bogie_cogs(vehicle)
     sensors = {}
     for name, position in vehicle.sensors.items():
         body, b = sensor_body(name)
         obj, ref = (carbody, c_pos) if body == "carbody" else (bogie_bodies[b], b_pos[b])
-        sensors[name] = mbs.AddSensor(SensorBody(
+        sensors[prefix + name] = mbs.AddSensor(SensorBody(
             bodyNumber=obj, localPosition=list(np.asarray(position) - ref),
             outputVariableType=exu.OutputVariableType.Acceleration, storeInternal=True, writeToFile=False))
     return sensors

@@ -7,9 +7,12 @@ linearization (:mod:`monorail_exu.linear`).
 """
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 
 from monorail_exu.config.case import Case
+from monorail_exu.errors import CaseError
 from monorail_exu.guideway.case_coupling import case_coupling, case_guideway, with_joints
 from monorail_exu.inputs.beam import beam_features
 from monorail_exu.inputs.excitation import tabulate_inputs
@@ -19,6 +22,7 @@ from monorail_exu.inputs.track_surfaces import build_track_surfaces
 from monorail_exu.inputs.wheels import Harmonic, resolve_harmonics
 from monorail_exu.model.builder import Model, build_model
 from monorail_exu.model.layout import tyre_layout
+from monorail_exu.model.train import car_prefix, train_tyres
 from monorail_exu.model.tyres import spin_radii
 
 #: Time steps tabulated for a model without excitation (the input table needs a few).
@@ -61,13 +65,41 @@ def case_harmonics(case: Case, tyres=None) -> list[Harmonic]:
     """The case's wheel out-of-round per driving tyre (:func:`resolve_harmonics`).
 
     ``tyres`` (default: :func:`case_tyres`) gives each driving tyre's longitudinal
-    position and rolling circumference, which ``phase: track_fixed`` needs.
+    position and rolling circumference, which ``phase: track_fixed`` needs. A train's
+    (:func:`vehicle_tyres`, all cars' tyres) gets per car the out-of-round entries whose
+    ``car`` is that car or absent, resolved as for one car of its own (the same phases, the
+    positions relative to the car's centre), on that car's driving tyres.
     """
     tyres = case_tyres(case) if tyres is None else tyres
-    driving = [t for t in tyres if t.kind == "driving"]
-    return resolve_harmonics(case.wheels, [t.name for t in driving],
-                             positions=[t.contact[0] for t in driving],
-                             circumferences=[2 * np.pi * r for r in spin_radii(tyres)])
+    cars = case.n_cars
+    per_car = len(tyres) // cars
+    radii = spin_radii(tyres)
+    out: list[Harmonic] = []
+    for k in range(cars):
+        own = tyres[k * per_car:(k + 1) * per_car]
+        defects = [d for d in case.wheels.out_of_round if d.car is None or d.car == k + 1]
+        if not defects:
+            continue
+        driving = [t for t in own if t.kind == "driving"]
+        first = k * len(driving)   # car k's driving tyres among the train's
+        x0 = 0.0 if case.train is None else float(case.train.offsets[k])
+        wheels = case.wheels.model_copy(update={"out_of_round": defects})
+        prefix = car_prefix(k + 1) if case.train is not None else ""
+        local = resolve_harmonics(wheels, [t.name.removeprefix(prefix) for t in driving],
+                                  positions=[t.contact[0] - x0 for t in driving],
+                                  circumferences=[2 * np.pi * r for r in radii[first:first + len(driving)]])
+        out += [replace(h, tyre=h.tyre + first) for h in local]
+    return out
+
+
+def vehicle_tyres(case: Case, motion: Motion | None = None):
+    """The tyres of everything the case simulates: :func:`case_tyres` of its one car, or of each car of its
+    train, car after car (:func:`~monorail_exu.model.train.train_tyres`)."""
+    if case.train is None:
+        return case_tyres(case, motion)
+    train = case.train
+    n_bogies = case.vehicle.bogie.count
+    return train_tyres([case_tyres(case, motion) for _ in range(train.cars)], train.offsets, n_bogies)
 
 
 def track_surfaces_for(case: Case, speed: float, total_s: float, distance_m: float | None = None):
@@ -87,6 +119,8 @@ def track_surfaces_for(case: Case, speed: float, total_s: float, distance_m: flo
         return None
     tyres = tyre_layout(case.vehicle)
     xs = [t.contact[0] for t in tyres]
+    if case.train is not None:   # the last car's tyres run furthest behind
+        xs.append(min(xs) + float(case.train.offsets[-1]))
     start = tr.start_position_m + min(xs) - 1.0
     travelled = speed * total_s if distance_m is None else distance_m
     length = travelled + (max(xs) - min(xs)) + 2.0
@@ -139,6 +173,9 @@ def model_for_case(case: Case, speed_kmh: float | None, duration_s: float | None
     """
     step = case.solver.step_s
     if duration_s is None:
+        if case.train is not None:
+            raise CaseError(f"{case.source}: train: the linearized model (the linear path, modes and diagnose) "
+                            "is of one car so far; run a train in the time domain (monorail-exu run)")
         tyres = case_tyres(case)
         case.refuse_curved_route("the linearized model (the linear path, modes and diagnose)")
         case.refuse_guideway("the linearized model (the linear path, modes and diagnose)")
@@ -148,7 +185,7 @@ def model_for_case(case: Case, speed_kmh: float | None, duration_s: float | None
         return build_model(case.vehicle, speed_kmh, inputs, tyre_specs=tyres, linear_only=True)
     time = np.arange(int(round(duration_s / step)) + 1) * step
     motion = case_motion(case, time, speed_kmh)
-    tyres = case_tyres(case, motion)
+    tyres = vehicle_tyres(case, motion)
     speed = motion.reference_speed
     travelled = float(motion.distance[-1]) if motion.varying else None
     harmonics = case_harmonics(case, tyres)
@@ -169,7 +206,7 @@ def model_for_case(case: Case, speed_kmh: float | None, duration_s: float | None
         inputs.slip = np.zeros_like(inputs.u)
     return build_model(case.vehicle, speed * 3.6 if speed_kmh is None else speed_kmh, inputs, harmonics=harmonics,
                        radius_deviation=not method1, ramp_s=ramp_s, tyre_specs=tyres, motion=motion,
-                       frame_table=frame_table, connector_rotation=rotation, guideway=coupling)
+                       frame_table=frame_table, connector_rotation=rotation, guideway=coupling, train=case.train)
 
 
 def frame_parts(case: Case, tyres, motion: Motion, inputs, ramp_s: float):

@@ -90,6 +90,7 @@ class Solution:
     side_force: np.ndarray | None = None          # slip-axis force per grid time and tyre, N
     longitudinal_force: np.ndarray | None = None  # longitudinal force (driving tyres; 0 others), N
     carbody_rotation: np.ndarray | None = None    # (n, 3) rad, curved routes: the car body's rotation in its frame
+    coupler_force: dict | None = None   # a train: (k, k + 1) -> (n, 3) the coupler's force k e + c e', N
 
 
 def simulation_settings(settings: SolverSettings, end_time: float,
@@ -211,7 +212,8 @@ def solve(model: Model, settings: SolverSettings, end_time: float, record_start_
     if model.pre_step is None:
         raise ValueError("this model was built linear_only (for the linearization): it has no tyre pre-step "
                          "and no sensors; build it with model_for_case(case, speed_kmh, duration_s) to solve it")
-    ss = simulation_settings(settings, end_time, force_scale_n=model.vehicle.total_mass * model.vehicle.gravity)
+    ss = simulation_settings(settings, end_time,
+                             force_scale_n=model.n_cars * model.vehicle.total_mass * model.vehicle.gravity)
     if model.tyres.n_lag:   # massless lag states: M is singular; the start is static equilibrium
         ss.timeIntegration.generalizedAlpha.computeInitialAccelerations = False
     mbs = model.mbs
@@ -253,8 +255,10 @@ def solve(model: Model, settings: SolverSettings, end_time: float, record_start_
     springs = {name: np.asarray(mbs.GetSensorStoredData(s))[:, 1:4] for name, s in model.spring_sensors.items()}
     rotation = (np.asarray(mbs.GetSensorStoredData(model.carbody_roll_sensor))[:, 1:4]
                 if model.carbody_roll_sensor is not None else None)
+    couplers = ({pair: np.asarray(mbs.GetSensorStoredData(s))[:, 1:4] for pair, s in model.coupler_sensors.items()}
+                if model.train is not None else None)
     return Solution(time, acc, springs, model.normal_force, model.deflection, wall, reached,
-                    model.side_force, model.longitudinal_force, rotation)
+                    model.side_force, model.longitudinal_force, rotation, couplers)
 
 
 def to_response(solution: Solution, speed_kmh: float, sample_rate_hz: float, t_start: float,

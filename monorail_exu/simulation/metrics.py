@@ -6,6 +6,7 @@ import numpy as np
 from monorail_exu.analysis.comfort import en12299_mean_comfort, iso2631_weighted_rms
 from monorail_exu.analysis.spectra import amplitude_spectrum, dominant_peak
 from monorail_exu.analysis.sperling import sperling_grade, sperling_index, sperling_line_share
+from monorail_exu.files.measurement_format import car_channel
 from monorail_exu.response import Response
 
 #: Band in which the dominant frequency of a channel is sought, Hz.
@@ -29,7 +30,7 @@ def channel_metrics(acc: np.ndarray, fs: float, channel: str) -> dict:
     f_dom, a_dom = dominant_peak(f, a, fmin=DOMINANT_BAND_HZ[0], fmax=fmax)
     out = {"rms": float(np.sqrt(np.mean((acc - acc.mean()) ** 2))),
            "dominant_frequency_hz": float(f_dom), "dominant_amplitude": float(a_dom)}
-    body, _, axis = channel.split("_")
+    body, _, axis = unprefixed(channel).split("_")
     if body == "carbody":
         out["iso2631_weighted_rms"] = iso2631_weighted_rms(acc, fs, axis=axis)
     if body == "carbody" and axis in ("y", "z"):
@@ -40,18 +41,32 @@ def channel_metrics(acc: np.ndarray, fs: float, channel: str) -> dict:
     return out
 
 
+def unprefixed(channel: str) -> str:
+    """A channel's name without a train's ``car<k>_`` prefix (``car3_bogie_front_z`` -> ``bogie_front_z``)."""
+    parsed = car_channel(channel)
+    return channel if parsed is None else parsed[1]
+
+
+def car_prefixes(names) -> list[str]:
+    """The ``car<k>_`` prefixes among channel names, in car order; ``[""]`` for one car's channels."""
+    cars = sorted({parsed[0] for parsed in map(car_channel, names) if parsed is not None and parsed[0] is not None})
+    return [f"car{k}_" for k in cars] or [""]
+
+
 def run_metrics(response: Response) -> dict:
-    """Metrics of every channel of a run, plus EN 12299 N_MV per car-body place."""
+    """Metrics of every channel of a run, plus EN 12299 N_MV per car-body place (of each car of a train:
+    ``car<k>_carbody_<place>``)."""
     fs = response.sample_rate_hz
     channels = {name: channel_metrics(x, fs, name) for name, x in sorted(response.channels.items())}
     comfort = {}
-    for place in ("front", "centre", "rear"):
-        az = response.channels.get(f"carbody_{place}_z")
-        if az is None:
-            continue
-        ax = response.channels.get(f"carbody_{place}_x")
-        ay = response.channels.get(f"carbody_{place}_y")
-        comfort[f"carbody_{place}"] = float(en12299_mean_comfort(ax, ay, az, fs))
+    for prefix in car_prefixes(response.channels):
+        for place in ("front", "centre", "rear"):
+            az = response.channels.get(f"{prefix}carbody_{place}_z")
+            if az is None:
+                continue
+            ax = response.channels.get(f"{prefix}carbody_{place}_x")
+            ay = response.channels.get(f"{prefix}carbody_{place}_y")
+            comfort[f"{prefix}carbody_{place}"] = float(en12299_mean_comfort(ax, ay, az, fs))
     return {"channels": channels, "en12299_nmv": comfort}
 
 
@@ -108,11 +123,11 @@ def line_share_by_channel(response: Response, rolling_circumference_m: float) ->
     Returns
     -------
     dict
-        ``carbody_<place>_z`` -> share in [0, 1].
+        ``carbody_<place>_z`` (a train's ``car<k>_carbody_<place>_z``) -> share in [0, 1].
     """
     fs = response.sample_rate_hz
     lines = oor_line_frequencies_hz(response.speed_kmh, rolling_circumference_m)
     return {name: sperling_line_share(x, fs, lines, LINE_SHARE_HALF_WIDTH_HZ, direction="vertical",
                                       segment_s=5.0, fmax=min(40.0, fs / 2))
             for name, x in sorted(response.channels.items())
-            if name.startswith("carbody_") and name.endswith("_z")}
+            if unprefixed(name).startswith("carbody_") and name.endswith("_z")}

@@ -79,6 +79,8 @@ class RunResult:
     curved_route: bool = False  # side tyres unloading in a curve is physics, not an input error
     guideway: dict | None = None          # a flexible guideway's mid-span table (guideway/results.py)
     guideway_metrics: dict | None = None  # and its metrics
+    train_cars: int | None = None         # a train: its cars (simulation/train_results.py)
+    couplers: list | None = None          # and its couplers' force metrics over the record
 
     @property
     def real_time_factor(self) -> float:
@@ -221,6 +223,7 @@ def simulate_run(case: Case, speed_kmh: float | None, progress=None) -> RunResul
     result = RunResult(response, forces, liftoff, circumference, solution.wall_s, n_steps * settings.step_s, safety)
     _add_curve_results(case, model, solution, result)
     _add_guideway_results(model, result, run)
+    _add_train_results(model, solution, result, run)
     _warn_tyres_off_beam(case, result)
     _warn_side_tyres_unloaded(case, result)
     return result
@@ -335,6 +338,18 @@ def _add_guideway_results(model, result: RunResult, run) -> None:
     result.guideway_metrics = guideway_metrics(result.guideway, static, longest)
 
 
+def _add_train_results(model, solution, result: RunResult, run) -> None:
+    """A train's coupler forces: their metrics over the record and their columns of the forces table
+    (:mod:`monorail_exu.simulation.train_results`)."""
+    if model.train is None:
+        return
+    from monorail_exu.simulation.train_results import coupler_columns, coupler_metrics
+
+    result.train_cars = model.train.cars
+    result.couplers = coupler_metrics(solution.time, solution.coupler_force, run.run_in_s, run.duration_s)
+    result.forces.update(coupler_columns(solution.time, solution.coupler_force, run.run_in_s + result.forces["time"]))
+
+
 def _worst_off(result: RunResult, tyres: list[str]) -> tuple[str, float]:
     """The tyre of ``tyres`` off the beam for the largest share of the record, and that share."""
     share = result.liftoff_share
@@ -445,7 +460,9 @@ def case_metrics(case: Case, runs: list[RunResult]) -> dict:
     (:func:`monorail_exu.simulation.metrics.line_share_by_channel`); on a curved route also
     ``curve``: the steady-curve metrics of :func:`monorail_exu.simulation.curve_results.curve_metrics`
     (null where the record never reaches a steady curve); on a flexible guideway (``track.guideway``)
-    also ``guideway``: :func:`monorail_exu.guideway.results.guideway_metrics`.
+    also ``guideway``: :func:`monorail_exu.guideway.results.guideway_metrics`; of a train (``train``) also
+    ``train``: :func:`monorail_exu.simulation.train_results.train_metrics` (its couplers' forces, each car's
+    car-body vertical Sperling index and the worst car).
 
     A run of ``run.speed_profile`` (``run_profile.csv``): ``speed_kmh`` is the record's mean
     speed, ``speed_min_kmh`` / ``speed_max_kmh`` its extremes and ``speed_profile`` true; the
@@ -471,6 +488,10 @@ def case_metrics(case: Case, runs: list[RunResult]) -> dict:
             entry["curve"] = r.curve
         if r.guideway_metrics is not None:
             entry["guideway"] = r.guideway_metrics
+        if r.train_cars is not None:
+            from monorail_exu.simulation.train_results import train_metrics
+
+            entry["train"] = train_metrics(r.couplers, entry["channels"], r.train_cars)
         out["runs"][r.name] = entry
     return out
 
@@ -490,6 +511,7 @@ def write_case_results(result: CaseResult, folder: Path) -> None:
     write_measurement(folder, result.responses, vehicle=case.vehicle.name,
                       description=f"simulated by monorail-exu, case {case.name}",
                       extra_manifest={"source": "simulation", "case": case.name,
+                                      **({"train_cars": case.n_cars} if case.train is not None else {}),
                                       "provenance": provenance(dated=False)})
     write_yaml(folder / "case.resolved.yaml", {**case.resolved(), "provenance": provenance(dated=False)})
     write_json(folder / "metrics.json", result.metrics)

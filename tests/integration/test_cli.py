@@ -28,9 +28,10 @@ def test_every_case_runs_in_smoke_mode(case, tmp_path):
     timing = json.loads((out / "timings.json").read_text())["runs"][next(iter(metrics["runs"]))]
     assert timing["real_time_factor"] > 0 and timing["solver_wall_s"] > 0
     assert "real_time_factor" not in run and "solver_wall_s" not in run   # metrics.json: the vehicle only
-    assert {"rms", "dominant_frequency_hz", "iso2631_weighted_rms"} <= set(run["channels"]["carbody_front_z"])
-    assert "carbody_front" in run["en12299_nmv"]
-    assert "sperling" in run["channels"]["carbody_front_z"]
+    car = "car1_" if data.get("train") else ""   # a train's channels are its cars' (car<k>_)
+    assert {"rms", "dominant_frequency_hz", "iso2631_weighted_rms"} <= set(run["channels"][f"{car}carbody_front_z"])
+    assert f"{car}carbody_front" in run["en12299_nmv"]
+    assert "sperling" in run["channels"][f"{car}carbody_front_z"]
     assert not [p for p in tmp_path.iterdir() if p.name.startswith(".")]   # no staging left over
 
 

@@ -90,3 +90,36 @@ def test_diagnose_refuses_a_train_data_set_with_one_line(tmp_path, capsys):
     err = capsys.readouterr().err.strip().splitlines()
     assert err[-1].startswith("error: ") and "no car-body vertical channel the model of vehicle chongqing-l2" in err[-1]
     assert not (tmp_path / "out").exists()
+
+
+def _train_run(names):
+    from monorail_exu.response import Response
+
+    t = np.arange(1200) / 100.0
+    return Response(t, {n: 0.01 * np.sin(t + i) for i, n in enumerate(names)}, 60.0, name="run_60kmh.csv")
+
+
+def test_a_train_is_written_car_by_car_and_read_back(tmp_path):
+    from monorail_exu.files.measurement import write_measurement
+
+    names = ["car2_carbody_front_z", "car1_bogie_rear_y", "car1_carbody_front_z", "car2_bogie_front_x"]
+    write_measurement(tmp_path / "ds", [_train_run(names)], extra_manifest={"train_cars": 2})
+    header = (tmp_path / "ds" / "run_60kmh.csv").read_text().splitlines()[0]
+    assert header == "time,car1_carbody_front_z,car1_bogie_rear_y,car2_carbody_front_z,car2_bogie_front_x"
+    m = read_measurement(tmp_path / "ds")
+    assert m.train_cars == 2 and sorted(m.runs[0].channels) == sorted(names)
+
+
+@pytest.mark.parametrize("names, manifest, message", [
+    (["car1_carbody_front_z"], {}, "car 1 is not among the train's cars (extra_manifest's train_cars: None)"),
+    (["car3_carbody_front_z"], {"train_cars": 2}, "car 3 is not among the train's cars"),
+    (["carbody_front_z", "car1_carbody_front_z"], {"train_cars": 2},
+     "channel carbody_front_z is named both with and without a car prefix"),
+])
+def test_the_writer_refuses_what_the_reader_refuses(tmp_path, names, manifest, message):
+    from monorail_exu.files.measurement import write_measurement
+
+    with pytest.raises(MeasurementError) as err:
+        write_measurement(tmp_path / "ds", [_train_run(names)], extra_manifest=manifest)
+    assert message in str(err.value)
+    assert not (tmp_path / "ds").exists()

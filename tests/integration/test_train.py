@@ -1,0 +1,100 @@
+"""A train of cars against independent answers: one car alone, cars that do not touch, a worn car.
+
+Every car of a train is the full vehicle at its own track position; with couplers of zero stiffness
+and damping nothing joins the cars, so each must ride as the single car does on the same track,
+its own delay (k - 1) d / v later. The track here is deterministic (a periodic span sag and a local
+dip, no random profile): a random profile is drawn over the stretch the run covers, which a longer
+train changes. Records of 10 s (the shortest run), 2 s of run-in.
+"""
+from __future__ import annotations
+
+import copy
+
+import numpy as np
+import pytest
+
+from monorail_exu.analysis.lines import line_amplitude
+from monorail_exu.config.case import Case
+from monorail_exu.simulation.metrics import run_metrics
+from monorail_exu.simulation.run import simulate_run
+
+SPACING = 15.9   # m, car_body.length 15.5 + coupler.gap 0.4 of chongqing-l2
+ZERO_COUPLER = {k: 0.0 for k in ("longitudinal_stiffness", "longitudinal_damping", "lateral_stiffness",
+                                 "lateral_damping", "vertical_stiffness", "vertical_damping")}
+#: Below this rms (m/s^2) a channel carries round-off only (no lateral input on the deterministic track).
+ROUND_OFF = 1e-12
+
+
+def case(train=None, start=100.0, **sections) -> Case:
+    data = {"format": "monorail-case/1", "run": {"speeds_kmh": [60.0], "duration_s": 10.0, "run_in_s": 2.0},
+            "output": {"plots": False},
+            "track": {"scale": 0.0, "start_position_m": start, "beam_span": {"span_m": 22.0, "amplitude_mm": 3.0},
+                      "local_defects": [{"position_m": 140.0, "depth_mm": 3.0}]}}
+    if train is not None:
+        data["train"] = train
+    data.update(copy.deepcopy(sections))
+    return Case.from_dict(data)
+
+
+def rms(x) -> float:
+    x = np.asarray(x)
+    return float(np.sqrt(np.mean((x - x.mean()) ** 2)))
+
+
+def rms_errors(train_channels: dict, single_channels: dict, prefix: str) -> dict:
+    """Per channel of the single car: |rms(train car) - rms(single)| / rms(single), or the absolute
+    difference (m/s^2) of a round-off channel."""
+    out = {}
+    for name, x in single_channels.items():
+        a, b = rms(train_channels[prefix + name]), rms(x)
+        out[name] = abs(a - b) / b if b > ROUND_OFF else abs(a - b)
+    return out
+
+
+@pytest.fixture(scope="module")
+def single():
+    return simulate_run(case(), 60.0)
+
+
+def test_a_one_car_train_is_the_single_car(single):
+    one = simulate_run(case({"cars": 1}), 60.0)
+    channels = one.response.channels
+    assert sorted(channels) == sorted(f"car1_{n}" for n in single.response.channels)
+    errors = rms_errors(channels, single.response.channels, "car1_")
+    assert max(errors.values()) <= 1e-9, errors
+    assert one.couplers == [] and one.train_cars == 1
+
+
+def test_cars_without_couplers_each_ride_as_the_single_car_on_its_own_stretch(single):
+    train = simulate_run(case({"cars": 3, "coupler": ZERO_COUPLER}), 60.0).response.channels
+    worst = {}
+    for k in range(1, 4):
+        alone = single if k == 1 else simulate_run(case(start=100.0 - SPACING * (k - 1)), 60.0)
+        errors = rms_errors(train, alone.response.channels, f"car{k}_")
+        worst[k] = max(errors.values())
+        assert worst[k] <= 1e-6, (k, errors)
+    # measured: 2.1e-7, 1.0e-7, 1.0e-7 (Newton's relative tolerance 1e-6 of the larger system)
+
+
+def test_couplers_carry_force_and_change_the_ride(single):
+    result = simulate_run(case({"cars": 3}), 60.0)
+    assert [c["between"] for c in result.couplers] == [[1, 2], [2, 3]]
+    for c in result.couplers:   # the dip and the sag pitch the cars against each other
+        assert c["vertical_max_n"] > 10.0 and c["longitudinal_max_n"] > 10.0
+    errors = rms_errors(result.response.channels, single.response.channels, "car1_")
+    assert errors["carbody_front_z"] > 1e-3   # coupled, car 1 no longer rides as a car alone
+
+
+def test_out_of_round_on_car_2_alone_is_car_2_s_line():
+    c = case({"cars": 3}, wheels={"out_of_round": [{"amplitude_mm": 6.0, "car": 2}]},
+             track={"scale": 1.0, "start_position_m": 100.0})
+    result = simulate_run(c, 60.0)
+    r = result.response
+    f = 60.0 / 3.6 / result.rolling_circumference_m
+    ratios = {}
+    for name in ("carbody_front_z", "carbody_centre_z", "carbody_rear_z", "bogie_front_z", "bogie_rear_z"):
+        lines = {k: line_amplitude(r[f"car{k}_{name}"], r.sample_rate_hz, f) for k in (1, 2, 3)}
+        ratios[name] = min(lines[2] / lines[1], lines[2] / lines[3])
+        assert ratios[name] >= 5.0, (name, lines)
+    metrics = run_metrics(r)
+    assert "car2_carbody_front" in metrics["en12299_nmv"]
