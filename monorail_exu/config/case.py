@@ -226,11 +226,15 @@ class Case:
         if t.car_spacing_m is not None and t.car_spacing_m <= length:
             out.append(f"{src}: train.car_spacing_m: {t.car_spacing_m:g} m is not more than the car body's length "
                        f"{length:g} m (car_body.length): the cars would overlap")
+        for i, k in enumerate(t.powered or []):
+            if k > t.cars:
+                out.append(f"{src}: train.powered[{i}]: car {k} is beyond the train's cars 1-{t.cars} (train.cars)")
+            elif k in t.powered[:i]:
+                out.append(f"{src}: train.powered[{i}]: car {k} is named twice")
         slack = t.coupler.slack_mm if t.coupler.slack_mm is not None else self.vehicle.coupler.slack_mm
         unsupported = [
             ("track.route", any(seg.type != "straight" for seg in self.track.route), "a curved route"),
             ("track.guideway", self.track.guideway is not None, "a flexible guideway"),
-            ("run.speed_profile", self.run.speed_profile is not None, "a speed profile (constant speeds only)"),
             ("car_body.bending.enabled", self.vehicle.car_body.bending.enabled, "the car body's bending mode"),
             ("air_spring.model", self.vehicle.air_spring.model == "reservoir", "reservoir air springs"),
             ("train.coupler.slack_mm", slack > 0, "coupler slack (a free play above 0 mm)"),

@@ -453,6 +453,11 @@ class TrainSection(Strict):
                     "`lateral_stiffness`, `lateral_damping`, `vertical_stiffness`, `vertical_damping`, `height`, "
                     "`slack_mm`",
         json_schema_extra={'doc_default': "the vehicle's `coupler` section"})
+    powered: Annotated[list[Annotated[int, Field(ge=1)]], Field(min_length=1)] | None = Field(
+        None, description='the motored cars (1-based): in a run at varying speed (`run.speed_profile`) they share '
+                          'the traction and the running resistance of the whole train, the others are pulled '
+                          'through the couplers',
+        json_schema_extra={'doc_default': 'every car'})
 
 
 class CaseModel(Strict):

@@ -246,7 +246,7 @@ def build_model(vehicle: Vehicle, speed_kmh: float, inputs: TyreInputs, harmonic
     cogs = np.vstack([b_pos + np.array([x, 0.0, 0.0]) for x in offsets]) if train is not None else b_pos
     specs = tyre_specs if tyre_specs is not None else tyre_layout(vehicle)
     tyres = RollingTyreSet(specs, n_bogies=len(bogie_nodes), cog=cogs, speed=speed)
-    oT, nS, K_lin, C_lin = _add_tyres(mbs, vehicle, tyres, bogie_nodes)
+    oT, nS, K_lin, C_lin = _add_tyres(mbs, vehicle, tyres, bogie_nodes, sparse=train is not None and train.cars > 1)
     bending = _add_bending_mode(mbs, vehicle, nC, bogie_nodes, not linear_only) if cb.bending.enabled else None
     reservoir = (add_reservoir_branches(mbs, vehicle, nC, bogie_nodes, bending)
                  if vehicle.air_spring.model == "reservoir" else None)
@@ -256,7 +256,8 @@ def build_model(vehicle: Vehicle, speed_kmh: float, inputs: TyreInputs, harmonic
             sensors.update(_add_sensors(mbs, vehicle, car["carbody_body"], car["bogie_bodies"], prefix))
     coupler_sensors = _add_couplers(mbs, vehicle, train, cars, not linear_only) if train is not None else {}
     bogie_nodes = cars[0]["bogies"]
-    frame = _add_frame_loads(mbs, nC, bogie_nodes) if frame_table is not None else (None, None)
+    frame = (_add_frame_loads(mbs, nC, bogie_nodes, [[car["carbody"], *car["bogies"]] for car in cars])
+             if frame_table is not None else (None, None))
     turned = connector_rotation is not None and frame_table is not None and not linear_only
     bogie_rotations = [_rotation_sensor(mbs, n) for n in bogie_nodes] if turned else []
 
@@ -338,10 +339,18 @@ def _add_couplers(mbs, vehicle: Vehicle, train, cars: list[dict], with_sensors: 
     return out
 
 
-def _add_tyres(mbs, vehicle: Vehicle, tyres: RollingTyreSet, bogie_nodes):
+def _sparse_container(a: np.ndarray):
+    """A matrix as Exudyn's sparse matrix container (its nonzero triplets)."""
+    container = exu.MatrixContainer()
+    container.SetWithDenseMatrix(a, useDenseMatrix=False)
+    return container
+
+
+def _add_tyres(mbs, vehicle: Vehicle, tyres: RollingTyreSet, bogie_nodes, sparse: bool = False):
     """All tyres as one ObjectGenericODE2 on the bogie nodes and the spin coordinates (one per axle,
     or per driving tyre with independent wheels): spin inertia (each coordinate's tyres' together),
-    the tyre set's linearization, the preload as force vector."""
+    the tyre set's linearization, the preload as force vector. ``sparse``: its matrices as sparse
+    containers (a train's; one car keeps the dense matrices it always had)."""
     nS = mbs.AddNode(NodeGenericODE2(referenceCoordinates=[0.0] * tyres.n_spin,
                                      initialCoordinates=[0.0] * tyres.n_spin,
                                      initialCoordinates_t=[0.0] * tyres.n_spin,
@@ -361,18 +370,24 @@ def _add_tyres(mbs, vehicle: Vehicle, tyres: RollingTyreSet, bogie_nodes):
     K_restraint[spin, spin] = np.diag(tyres.spin_inertia) * w_r**2
     zero = np.zeros(tyres.n_q)
     f0 = tyres.forces(zero, zero, np.zeros(tyres.n), np.zeros(tyres.n), resistance=0.0)
-    oT = mbs.AddObject(ObjectGenericODE2(nodeNumbers=nodes, massMatrix=M,
-                                         stiffnessMatrix=K_lin + K_restraint, dampingMatrix=C_lin,
+    matrices = [M, K_lin + K_restraint, C_lin]
+    if sparse:   # a train's tyre element is block diagonal, car by car: Exudyn then skips its zeros
+        matrices = [_sparse_container(a) for a in matrices]
+    oT = mbs.AddObject(ObjectGenericODE2(nodeNumbers=nodes, massMatrix=matrices[0],
+                                         stiffnessMatrix=matrices[1], dampingMatrix=matrices[2],
                                          forceVector=list(f0)))
     return oT, nS, K_lin, C_lin
 
 
-def _add_frame_loads(mbs, carbody_node, bogie_nodes):
+def _add_frame_loads(mbs, carbody_node, bogie_nodes, cars=None):
     """A moving frame (a curved route, a speed profile): the carrier of its frame loads and a
-    sensor of the car body's rotation (its roll relative to the beam). Returns (object, sensor)."""
+    sensor of the car body's rotation (its roll relative to the beam). Returns (object, sensor).
+    ``cars`` (a train): every car's nodes (car body, bogies), car after car, all on the one carrier
+    (its table then holds each car's columns in turn); the sensor is car 1's."""
     from monorail_exu.model.frame_loads import add_frame_load_element
 
-    obj = add_frame_load_element(mbs, [carbody_node, *bogie_nodes])
+    nodes = [carbody_node, *bogie_nodes] if cars is None or len(cars) == 1 else [n for car in cars for n in car]
+    obj = add_frame_load_element(mbs, nodes)
     return obj, _rotation_sensor(mbs, carbody_node)
 
 
@@ -459,8 +474,14 @@ def _make_pre_step(model: Model, record: bool):
     # Q(q*) + K q* + C q*' as one product over (f_n, f_s, f_x, q*, q*')
     force_map = np.hstack([tyres.force_matrix, model.K_lin, model.C_lin])
     motion = model.motion
-    spin_load = spin_load_per_acceleration(model.vehicle, tyres) if motion is not None else None
-    resistance = resistance_torques(model.vehicle, tyres) if motion is not None else None
+    spin_load = resistance = None
+    if motion is not None and model.train is not None:   # the motored cars' traction for the whole train
+        from monorail_exu.model.train import train_traction
+
+        spin_load, resistance = train_traction(model.vehicle, tyres, model.train, tyres.n // model.train.cars)
+    elif motion is not None:
+        spin_load = spin_load_per_acceleration(model.vehicle, tyres)
+        resistance = resistance_torques(model.vehicle, tyres)
     hold = holding_brake_damping(tyres, inputs.step) if motion is not None else None
     floats, ints = pack_step_constants(tyres, force_map, model.tyre_coordinates, inputs.step, model.ramp_s,
                                        model.harmonics, model.radius_deviation, n_t, record, spin_load,

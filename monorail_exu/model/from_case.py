@@ -243,6 +243,8 @@ def frame_parts(case: Case, tyres, motion: Motion, inputs, ramp_s: float):
     table = frame_load_table(case.vehicle, route, s_c, motion.speed, motion.acceleration, inputs.step, fade,
                              rotation=rotation)
     wheel_and_drag_loads(case, tyres, motion, s_c, inputs.step, fade[0], table)
+    if case.n_cars > 1:   # a train on a straight beam: every car carries the same frame loads and drag
+        table = np.tile(table, (1, case.n_cars))
     return table, rotation
 
 

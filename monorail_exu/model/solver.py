@@ -94,7 +94,7 @@ class Solution:
 
 
 def simulation_settings(settings: SolverSettings, end_time: float,
-                        force_scale_n: float | None = None) -> exu.SimulationSettings:
+                        force_scale_n: float | None = None, sparse: bool = False) -> exu.SimulationSettings:
     """Exudyn settings for a batch run: no solution file, sensors stored every step.
 
     Parameters
@@ -105,6 +105,10 @@ def simulation_settings(settings: SolverSettings, end_time: float,
     force_scale_n : float, optional
         The model's weight, N: Newton's absolute tolerance is :func:`newton_absolute_tolerance`
         of it (unless ``settings.newton_absolute_tolerance`` is given); None keeps Exudyn's.
+    sparse : bool
+        Solve the linear systems with Exudyn's sparse solver (EigenSparse) instead of the dense one: a
+        train's (its cars are coupled only at their ends; 6 cars: about 25 % less a step,
+        benchmarks/bench_train.py); one car is faster dense.
     """
     ss = exu.SimulationSettings()
     n = int(round(end_time / settings.step_s))
@@ -121,7 +125,7 @@ def simulation_settings(settings: SolverSettings, end_time: float,
     ss.timeIntegration.adaptiveStep = True
     ss.solution.file.write = False
     ss.solution.sensors.writePeriod = settings.step_s
-    ss.linearSolver.solverType = exu.LinearSolverType.EXUdense
+    ss.linearSolver.solverType = exu.LinearSolverType.EigenSparse if sparse else exu.LinearSolverType.EXUdense
     ss.show.computationTime = False
     ss.show.statistics = False
     return ss
@@ -213,7 +217,8 @@ def solve(model: Model, settings: SolverSettings, end_time: float, record_start_
         raise ValueError("this model was built linear_only (for the linearization): it has no tyre pre-step "
                          "and no sensors; build it with model_for_case(case, speed_kmh, duration_s) to solve it")
     ss = simulation_settings(settings, end_time,
-                             force_scale_n=model.n_cars * model.vehicle.total_mass * model.vehicle.gravity)
+                             force_scale_n=model.n_cars * model.vehicle.total_mass * model.vehicle.gravity,
+                             sparse=model.n_cars > 1)
     if model.tyres.n_lag:   # massless lag states: M is singular; the start is static equilibrium
         ss.timeIntegration.generalizedAlpha.computeInitialAccelerations = False
     mbs = model.mbs

@@ -98,3 +98,33 @@ def test_out_of_round_on_car_2_alone_is_car_2_s_line():
         assert ratios[name] >= 5.0, (name, lines)
     metrics = run_metrics(r)
     assert "car2_carbody_front" in metrics["en12299_nmv"]
+
+
+def test_coupler_force_under_traction_is_the_mass_behind_times_the_acceleration():
+    """A 6-car train accelerating from 40 to 58 km/h in 10 s (jerk-limited) with car 1 alone motored, on
+    a smooth beam without running resistance: in the steady part the mean force in the coupler behind
+    car k is the mass of the 6 - k cars behind it times the acceleration, each car's mass M plus the
+    surge mass J_a / R_a^2 of its four axles, whose wheels the pull also spins up."""
+    from monorail_exu.model.from_case import case_motion
+
+    c = Case.from_dict({"format": "monorail-case/1", "run": {"speed_profile": [[0, 40], [10, 58]], "run_in_s": 2.0},
+                        "output": {"plots": False}, "track": {"scale": 0.0},
+                        "overrides": {"running_resistance.rolling_coefficient": 0.0,
+                                      "running_resistance.drag_area": 0.0},
+                        "train": {"cars": 6, "powered": [1]}})
+    result = simulate_run(c, None)
+    t = result.forces["time"]
+    grid = np.arange(int(round(12.5 / c.solver.step_s)) + 1) * c.solver.step_s
+    motion = case_motion(c, grid, None)
+    steady = (t >= 2.0) & (t < 8.0)   # of the record; the jerk-limited ramps end 0.5 s in and begin 0.5 s before 10 s
+    a = float(np.mean(np.interp(c.run.run_in_s + t[steady], motion.time, motion.acceleration)))
+    assert a == pytest.approx(0.528, abs=1e-3)   # 5 m/s over 10 s less the ramps: a (10 s - a / j) = 5 m/s
+    v = c.vehicle
+    axle_radius = result.rolling_circumference_m / (2 * np.pi)
+    car_mass = v.total_mass + 4 * (2 * v.driving_tyre.spin_inertia) / axle_radius**2   # 34 000 + 892 kg
+    errors = []
+    for k in range(1, 6):
+        force = float(np.mean(result.forces[f"coupler_{k}_{k + 1}_fx"][steady]))
+        errors.append(force / ((6 - k) * car_mass * a) - 1.0)
+    assert max(abs(e) for e in errors) <= 0.01, errors
+    # measured: +0.14, +0.31, +0.48, +0.60, +0.65 % behind cars 1-5

@@ -62,10 +62,13 @@ def test_the_coupler_acts_in_the_middle_of_the_gap():
     ({"train": {"cars": 2, "coupler": {"slack_mm": 5.0}}},
      "t.yaml: train.coupler.slack_mm: a train (train.cars: 2) does not run with coupler slack (a free play above "
      "0 mm) yet"),
+    ({"train": {"cars": 3, "powered": [1, 4, 1]}},
+     "t.yaml: train.powered[1]: car 4 is beyond the train's cars 1-3 (train.cars)\n"
+     "t.yaml: train.powered[2]: car 1 is named twice"),
     ({"train": {"cars": 2}, "track": {"route": [{"type": "curve", "length_m": 50.0, "radius_m": 300.0}]}},
      "t.yaml: track.route: a train (train.cars: 2) does not run with a curved route yet"),
 ])
-def test_refusals_are_one_line_naming_file_and_key(sections, message):
+def test_refusals_are_one_line_each_naming_file_and_key(sections, message):
     assert refusal(**sections) == message
 
 
