@@ -231,13 +231,11 @@ class Case:
                 out.append(f"{src}: train.powered[{i}]: car {k} is beyond the train's cars 1-{t.cars} (train.cars)")
             elif k in t.powered[:i]:
                 out.append(f"{src}: train.powered[{i}]: car {k} is named twice")
-        slack = t.coupler.slack_mm if t.coupler.slack_mm is not None else self.vehicle.coupler.slack_mm
         unsupported = [
             ("track.route", any(seg.type != "straight" for seg in self.track.route), "a curved route"),
             ("track.guideway", self.track.guideway is not None, "a flexible guideway"),
             ("car_body.bending.enabled", self.vehicle.car_body.bending.enabled, "the car body's bending mode"),
             ("air_spring.model", self.vehicle.air_spring.model == "reservoir", "reservoir air springs"),
-            ("train.coupler.slack_mm", slack > 0, "coupler slack (a free play above 0 mm)"),
         ]
         for key, present, what in unsupported:
             if present:

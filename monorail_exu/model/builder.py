@@ -136,6 +136,8 @@ class Model:
     train: object = None
     car_nodes: list = field(default_factory=list)
     coupler_sensors: dict = field(default_factory=dict)   # (k, k + 1) -> sensor of the coupler's force
+    slack_object: int | None = None          # couplers with slack (model/coupler_slack.py): the remainders' carrier
+    slack_record: np.ndarray | None = None   # and each coupler's remainder per grid time, N
 
     @property
     def n_cars(self) -> int:
@@ -255,6 +257,11 @@ def build_model(vehicle: Vehicle, speed_kmh: float, inputs: TyreInputs, harmonic
         for car, prefix in zip(cars, prefixes):
             sensors.update(_add_sensors(mbs, vehicle, car["carbody_body"], car["bogie_bodies"], prefix))
     coupler_sensors = _add_couplers(mbs, vehicle, train, cars, not linear_only) if train is not None else {}
+    slack = train is not None and train.cars > 1 and train.coupler.slack_mm > 0 and not linear_only
+    if slack:
+        from monorail_exu.model.frame_loads import add_frame_load_element
+
+        slack_object = add_frame_load_element(mbs, [car["carbody"] for car in cars])
     bogie_nodes = cars[0]["bogies"]
     frame = (_add_frame_loads(mbs, nC, bogie_nodes, [[car["carbody"], *car["bogies"]] for car in cars])
              if frame_table is not None else (None, None))
@@ -277,6 +284,9 @@ def build_model(vehicle: Vehicle, speed_kmh: float, inputs: TyreInputs, harmonic
                                                              len(frame_table), len(bogie_nodes))
     if not linear_only:
         model.pre_step = _make_pre_step(model, record_forces or guideway is not None)
+        if slack:
+            model.slack_object = slack_object
+            model.pre_step = _with_coupler_slack(model, model.pre_step)
         mbs.SetPreStepUserFunction(model.pre_step)
     return model
 
@@ -529,6 +539,45 @@ def _make_pre_step(model: Model, record: bool):
     if model.frame_object is None:
         return pre_step
     return _with_frame_loads(model, pre_step)
+
+
+def _with_coupler_slack(model: Model, pre_step):
+    """The pre-step of a train whose couplers have slack: ``pre_step``, then every coupler's dead-band
+    remainder in one compiled call (:func:`~monorail_exu.model.coupler_slack.slack_step`) and one more
+    force vector set; the remainders are recorded in ``model.slack_record``."""
+    from monorail_exu.model.coupler_slack import pack_slack_constants, slack_step
+    from monorail_exu.model.train import coupler_point
+
+    train, vehicle, mbs = model.train, model.vehicle, model.mbs
+    c_pos = carbody_cog(vehicle)
+    arms = []
+    for k, k1 in train.couplers:
+        point = coupler_point(vehicle, train, k)
+        arms.append((point - (c_pos + np.array([train.offsets[k - 1], 0.0, 0.0])),
+                     point - (c_pos + np.array([train.offsets[k1 - 1], 0.0, 0.0]))))
+    ltg = np.array(mbs.systemData.GetObjectLTGODE2(model.slack_object), dtype=int)
+    n_t = len(model.inputs.time)
+    cp = train.coupler
+    floats, ints = pack_slack_constants(arms, ltg, cp.longitudinal_stiffness, cp.longitudinal_damping,
+                                        cp.slack_mm * 1e-3, model.inputs.step, n_t)
+    model.slack_record = np.zeros((n_t, len(arms)))
+    record, obj, sd = model.slack_record, model.slack_object, mbs.systemData
+    force = np.zeros(6 * train.cars)
+    clock = np.zeros(2)
+    set_parameter = mbs.SetObjectParameter
+
+    def slack_pre_step(mbs_, t):
+        pre_step(mbs_, t)
+        try:
+            slack_step(sd.GetODE2Coordinates(), sd.GetODE2Coordinates_t(), sd.GetODE2Coordinates_tt(), t, clock,
+                       floats, ints, force, record)
+            set_parameter(obj, "forceVector", force)
+        except BaseException as exc:   # as in the tyres' pre-step
+            model.pre_step_error = what_was_raised(exc)
+            raise
+        return True
+
+    return slack_pre_step
 
 
 def what_was_raised(exc: BaseException) -> BaseException:

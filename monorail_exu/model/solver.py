@@ -262,6 +262,11 @@ def solve(model: Model, settings: SolverSettings, end_time: float, record_start_
                 if model.carbody_roll_sensor is not None else None)
     couplers = ({pair: np.asarray(mbs.GetSensorStoredData(s))[:, 1:4] for pair, s in model.coupler_sensors.items()}
                 if model.train is not None else None)
+    if couplers and model.slack_record is not None:   # the dead band's remainder: the force the coupler carries
+        for m, pair in enumerate(sorted(couplers)):
+            rows = np.clip(np.rint(time / model.step).astype(int), 0, len(model.slack_record) - 1)
+            couplers[pair] = couplers[pair].copy()
+            couplers[pair][:, 0] += model.slack_record[rows, m]
     return Solution(time, acc, springs, model.normal_force, model.deflection, wall, reached,
                     model.side_force, model.longitudinal_force, rotation, couplers)
 

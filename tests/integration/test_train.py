@@ -128,3 +128,49 @@ def test_coupler_force_under_traction_is_the_mass_behind_times_the_acceleration(
         errors.append(force / ((6 - k) * car_mass * a) - 1.0)
     assert max(abs(e) for e in errors) <= 0.01, errors
     # measured: +0.14, +0.31, +0.48, +0.60, +0.65 % behind cars 1-5
+
+
+def test_a_coupler_with_slack_still_carries_the_mass_behind_once_the_slack_is_taken_up():
+    """Two cars, car 1 motored, 10 mm of free play, 40 -> 76 km/h in 20 s: the coupler's mean force is the
+    second car's mass times the acceleration (as without slack), and it is reported as the dead band's
+    force k (e - s/2), not the linear connector's k e (which would be 50 kN more)."""
+    from monorail_exu.model.from_case import case_motion
+
+    c = Case.from_dict({"format": "monorail-case/1", "run": {"speed_profile": [[0, 40], [20, 76]], "run_in_s": 2.0},
+                        "output": {"plots": False}, "track": {"scale": 0.0},
+                        "overrides": {"running_resistance.rolling_coefficient": 0.0,
+                                      "running_resistance.drag_area": 0.0},
+                        "train": {"cars": 2, "powered": [1], "coupler": {"slack_mm": 10.0}}})
+    result = simulate_run(c, None)
+    t = result.forces["time"]
+    grid = np.arange(int(round(22.5 / c.solver.step_s)) + 1) * c.solver.step_s
+    motion = case_motion(c, grid, None)
+    steady = (t >= 4.0) & (t < 18.0)
+    a = float(np.mean(np.interp(c.run.run_in_s + t[steady], motion.time, motion.acceleration)))
+    v = c.vehicle
+    axle_radius = result.rolling_circumference_m / (2 * np.pi)
+    car_mass = v.total_mass + 4 * (2 * v.driving_tyre.spin_inertia) / axle_radius**2
+    force = result.forces["coupler_1_2_fx"][steady]
+    assert float(np.mean(force)) == pytest.approx(car_mass * a, rel=1e-3)   # measured: -0.026 %
+    assert float(np.std(force)) < 100.0   # steady: the slack stays taken up
+
+
+def test_within_the_slack_the_linear_connector_s_force_is_taken_back():
+    """The dead band acts in the run: accelerating, the pulled car's coupler end sits beyond the band, so each
+    step's remainder is the band's k s/2 (50 kN at 1e7 N/m and 10 mm), and the reported force is the
+    connector's k e + c e' plus that remainder."""
+    from monorail_exu.model.from_case import model_for_case
+    from monorail_exu.model.solver import SolverSettings, solve
+
+    c = Case.from_dict({"format": "monorail-case/1", "run": {"speed_profile": [[0, 40], [10, 58]], "run_in_s": 2.0},
+                        "output": {"plots": False}, "track": {"scale": 0.0},
+                        "train": {"cars": 2, "powered": [1], "coupler": {"slack_mm": 10.0}}})
+    model = model_for_case(c, None, duration_s=12.0)
+    solution = solve(model, SolverSettings(), 12.0)
+    steady = (solution.time >= 6.0) & (solution.time < 11.0)
+    rows = np.rint(solution.time[steady] / model.step).astype(int)
+    assert model.slack_record[rows, 0] == pytest.approx(1e7 * 0.005, rel=1e-12)
+    linear = -np.asarray(model.mbs.GetSensorStoredData(model.coupler_sensors[(1, 2)]))[steady, 1]
+    reported = -solution.coupler_force[(1, 2)][steady, 0]
+    assert reported == pytest.approx(linear - 1e7 * 0.005, rel=1e-12)
+    assert 15e3 < float(np.mean(reported)) < 25e3   # about 35 t at 0.53 m/s^2 plus the running resistance

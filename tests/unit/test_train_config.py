@@ -59,9 +59,6 @@ def test_the_coupler_acts_in_the_middle_of_the_gap():
      "t.yaml: wheels.out_of_round[0].car: car 4 is beyond the train's cars 1-3 (train.cars)"),
     ({"wheels": {"out_of_round": [{"amplitude_mm": 1.0, "car": 2}]}},
      "t.yaml: wheels.out_of_round[0].car: car 2 is beyond the case's one car (no train section)"),
-    ({"train": {"cars": 2, "coupler": {"slack_mm": 5.0}}},
-     "t.yaml: train.coupler.slack_mm: a train (train.cars: 2) does not run with coupler slack (a free play above "
-     "0 mm) yet"),
     ({"train": {"cars": 3, "powered": [1, 4, 1]}},
      "t.yaml: train.powered[1]: car 4 is beyond the train's cars 1-3 (train.cars)\n"
      "t.yaml: train.powered[2]: car 1 is named twice"),
@@ -119,3 +116,26 @@ def test_coupler_metrics_of_known_forces():
     assert m[0]["longitudinal_max_n"] == pytest.approx(600.0, abs=0.1)
     assert m[0]["vertical_max_n"] == pytest.approx(40.0)
     assert m[0]["lateral_max_n"] == pytest.approx(30.0 * np.max(np.abs(np.cos(t[(t >= 2) & (t < 7)]))), abs=1e-3)
+
+
+def test_the_slack_kernel_is_the_dead_band_with_its_moments():
+    from monorail_exu.model.coupler_slack import dead_band_remainder, pack_slack_constants, slack_step
+
+    k, c, s = 1e7, 8e4, 0.01
+    assert dead_band_remainder(0.003, 0.2, k, c, s / 2) == pytest.approx(-k * 0.003 - c * 0.2)   # inside: nothing
+    assert dead_band_remainder(0.008, 0.2, k, c, s / 2) == pytest.approx(-k * 0.005)   # beyond: k (e - s/2) + c e'
+    assert dead_band_remainder(-0.008, 0.0, k, c, s / 2) == pytest.approx(k * 0.005)
+    r0, r1 = np.array([-7.95, 0.0, -0.7]), np.array([7.95, 0.0, -0.7])   # arms from the two car bodies' centres
+    fc, ic = pack_slack_constants([(r0, r1)], np.arange(12), k, c, s, 0.002, 10)
+    q = np.zeros(12)
+    q[6] = -0.008   # the rear car 8 mm back: e = -8 mm, beyond the band by 3 mm
+    force, record = np.zeros(12), np.zeros((10, 1))
+    slack_step(q, np.zeros(12), np.zeros(12), 0.002, np.zeros(2), fc, ic, force, record)
+    rem = k * 0.005   # f - k e = k (e + s/2) - k e
+    assert record[1, 0] == pytest.approx(rem)
+    assert force[[0, 4, 5]] == pytest.approx([rem, r0[2] * rem, 0.0])
+    assert force[[6, 10, 11]] == pytest.approx([-rem, -r1[2] * rem, 0.0])
+    q[10] = 0.001   # the rear car pitched: its coupler point moves along x by theta_y r_z
+    force[:] = 0.0
+    slack_step(q, np.zeros(12), np.zeros(12), 0.004, np.zeros(2), fc, ic, force, record)
+    assert record[2, 0] == pytest.approx(dead_band_remainder(-0.008 + 0.001 * r1[2], 0.0, k, c, s / 2))
