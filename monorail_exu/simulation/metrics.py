@@ -87,20 +87,22 @@ def flat_metrics(response: Response, rolling_circumference_m: float) -> dict:
     of :data:`STUDY_CHANNELS` present: ``<channel>.rms`` (m/s^2),
     ``<channel>.oor_amplitude`` (m/s^2, the line at v / C), and for car-body
     channels ``<channel>.sperling`` (GB 5599, 5 s segments; vertical for z, lateral
-    for y). The linear frequency-domain path returns the same keys.
+    for y). The linear frequency-domain path returns the same keys. A train's run has them for every
+    car, ``car<k>_<channel>.<metric>``.
     """
     from monorail_exu.analysis.lines import line_amplitude
 
     fs = response.sample_rate_hz
     f_oor = oor_frequency_hz(response.speed_kmh, rolling_circumference_m)
     row = {"rolling_circumference_m": rolling_circumference_m, "oor_frequency_hz": f_oor}
-    for name in STUDY_CHANNELS:
+    names = [prefix + name for prefix in car_prefixes(response.channels) for name in STUDY_CHANNELS]
+    for name in names:
         if name not in response.channels:
             continue
         x = np.asarray(response.channels[name])
         row[f"{name}.rms"] = float(np.sqrt(np.mean((x - x.mean()) ** 2)))
         row[f"{name}.oor_amplitude"] = line_amplitude(x, fs, f_oor)
-        if name.startswith("carbody_"):
+        if unprefixed(name).startswith("carbody_"):
             direction = "vertical" if name.endswith("_z") else "lateral"
             row[f"{name}.sperling"] = float(sperling_index(x, fs, direction=direction, segment_s=5.0,
                                                            fmax=min(40.0, fs / 2)))

@@ -406,7 +406,8 @@ def _warn_side_tyres_unloaded(case: Case, result: RunResult) -> None:
 
 
 def _running_safety(model, solution, t_start, duration) -> dict:
-    """Running-safety indicators from the tyre forces of every solver step.
+    """Running-safety indicators from the tyre forces of every solver step (a train's per car, keyed
+    ``car<k>``).
 
     The forces of the whole simulated time (run-in, record, tail) are put on a uniform
     grid at the mean step and filtered; the indicators cover the record only.
@@ -420,7 +421,15 @@ def _running_safety(model, solution, t_start, duration) -> dict:
     q = np.column_stack([np.interp(t, t_sim, nf[:, i]) for i in range(nf.shape[1])])
     record = (t >= t_start - 1e-9) & (t < t_start + duration - 1e-9)
     static = np.array([spec.preload for spec in model.tyres.tyres])
-    return running_safety_metrics(q, 1.0 / h, model.tyres.names, static, record)
+    if model.train is None:
+        return running_safety_metrics(q, 1.0 / h, model.tyres.names, static, record)
+    per_car = model.tyres.n // model.train.cars   # a train: each car's indicators, keyed car<k>, its tyres unprefixed
+    out = {}
+    for k in range(model.train.cars):
+        cols = slice(k * per_car, (k + 1) * per_car)
+        names = [name.removeprefix(f"car{k + 1}_") for name in model.tyres.names[cols]]
+        out[f"car{k + 1}"] = running_safety_metrics(q[:, cols], 1.0 / h, names, static[cols], record)
+    return out
 
 
 def _forces_at_output(model, solution, fs, t_start, duration):

@@ -15,7 +15,7 @@ import pytest
 
 from monorail_exu.analysis.lines import line_amplitude
 from monorail_exu.config.case import Case
-from monorail_exu.simulation.metrics import run_metrics
+from monorail_exu.simulation.metrics import flat_metrics, run_metrics
 from monorail_exu.simulation.run import simulate_run
 
 SPACING = 15.9   # m, car_body.length 15.5 + coupler.gap 0.4 of chongqing-l2
@@ -83,6 +83,10 @@ def test_couplers_carry_force_and_change_the_ride(single):
         assert c["vertical_max_n"] > 10.0 and c["longitudinal_max_n"] > 10.0
     errors = rms_errors(result.response.channels, single.response.channels, "car1_")
     assert errors["carbody_front_z"] > 1e-3   # coupled, car 1 no longer rides as a car alone
+    row = flat_metrics(result.response, result.rolling_circumference_m)   # a study's columns: every car's
+    for k in (1, 2, 3):
+        assert row[f"car{k}_carbody_front_z.rms"] == pytest.approx(rms(result.response[f"car{k}_carbody_front_z"]))
+        assert f"car{k}_carbody_rear_y.sperling" in row
 
 
 def test_out_of_round_on_car_2_alone_is_car_2_s_line():
@@ -98,6 +102,11 @@ def test_out_of_round_on_car_2_alone_is_car_2_s_line():
         assert ratios[name] >= 5.0, (name, lines)
     metrics = run_metrics(r)
     assert "car2_carbody_front" in metrics["en12299_nmv"]
+    # running safety per car, each car's tyres by kind: car 2's driving tyres swing most
+    assert sorted(result.safety) == ["car1", "car2", "car3"]
+    load = {k: result.safety[f"car{k}"]["driving_tyre_load_ratio_max"] for k in (1, 2, 3)}
+    assert load[2] > 3 * max(load[1], load[3]), load
+    assert "driving_front_1_left" in result.safety["car2"]["driving_tyre_load_ratio"]
 
 
 def test_coupler_force_under_traction_is_the_mass_behind_times_the_acceleration():
