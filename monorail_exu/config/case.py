@@ -127,9 +127,15 @@ class Case:
         from monorail_exu.model.layout import tyre_layout
         tyre_names |= {t.name for t in tyre_layout(self.vehicle) if t.kind == "driving"}
         for name, value in self.wheels.radius_offset_mm.items():
-            if name not in tyre_names or not name.startswith("driving_"):
+            car, own = _car_tyre(name)
+            if own not in tyre_names or not own.startswith("driving_"):
                 problems.append(f"{src}: wheels.radius_offset_mm.{name}: not a driving tyre "
-                                "(driving_<front|rear>_<1|2>_<left|right>)")
+                                "(driving_<front|rear>_<1|2>_<left|right>, on one car of a train "
+                                "car<k>_driving_...)")
+            elif car is not None and not 1 <= car <= self.n_cars:
+                problems.append(f"{src}: wheels.radius_offset_mm.{name}: car {car} is beyond the "
+                                + (f"train's cars 1-{self.n_cars} (train.cars)" if self.model.train is not None
+                                   else "case's one car (no train section)"))
             elif abs(value) > 50:
                 problems.append(f"{src}: wheels.radius_offset_mm.{name}: {value:g} mm is more than 50 mm")
         for i, d in enumerate(self.wheels.out_of_round):
@@ -318,6 +324,14 @@ class Case:
 
     def __repr__(self) -> str:
         return f"Case({self.name!r}, vehicle={self.vehicle.name!r}, speeds_kmh={self.run.speeds_kmh})"
+
+
+def _car_tyre(name: str) -> tuple[int | None, str]:
+    """``car2_driving_front_1_left`` -> (2, ``driving_front_1_left``); a name without a car prefix -> (None, name)."""
+    import re
+
+    m = re.fullmatch(r"car(\d+)_(.+)", name)
+    return (int(m.group(1)), m.group(2)) if m else (None, name)
 
 
 def split_vehicle_key(key: str) -> tuple[str, str] | None:

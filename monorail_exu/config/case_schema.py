@@ -261,7 +261,8 @@ class WheelsSection(Strict):
                     " axle's free-rolling radius R_a = ΣR_i²/ΣR_i and the worn tyre scrubs "
                     'against its neighbour, a steady force pair C_slip (R_i/R_a − 1); with '
                     '`driving_tyre.independent_wheels` it rolls alone on its own smaller '
-                    'circumference)')
+                    "circumference); on a train every car's tyre of that name, or car k's alone as "
+                    '`car<k>_<tyre>`')
 
 
 class RunSection(Strict):

@@ -29,7 +29,7 @@ from monorail_exu.model.tyres import spin_radii
 STATIC_STEPS = 2
 
 
-def case_tyres(case: Case, motion: Motion | None = None):
+def case_tyres(case: Case, motion: Motion | None = None, car: int | None = None):
     """The vehicle's tyres with the case's per-tyre radius offsets (worn tyres), and in a run at
     varying speed its running resistance and low-speed slip relaxation.
 
@@ -39,6 +39,9 @@ def case_tyres(case: Case, motion: Motion | None = None):
     tyres scrub against each other; with independent wheels it turns on its own, its line at a
     higher frequency than its neighbours'.
 
+    ``car`` (1-based): car k of a train, whose tyre named ``car<k>_<tyre>`` in ``radius_offset_mm`` takes that
+    offset in place of the one named ``<tyre>`` (every car's).
+
     ``motion`` at varying speed: every tyre rolls against the running resistance
     (``running_resistance.rolling_coefficient``, :mod:`monorail_exu.model.resistance`), and where the
     motion goes below the vehicle's lowest speed (``speed_range_kmh``: a start from rest, a stop)
@@ -46,8 +49,9 @@ def case_tyres(case: Case, motion: Motion | None = None):
     finite at v -> 0 (the relaxation form has no division by v).
     """
     tyres = tyre_layout(case.vehicle)
+    offsets = case.wheels.radius_offset_mm
     for t in tyres:
-        offset = case.wheels.radius_offset_mm.get(t.name)
+        offset = offsets.get(t.name) if car is None else offsets.get(f"car{car}_{t.name}", offsets.get(t.name))
         if offset:
             t.radius += offset * 1e-3
     if motion is not None and motion.varying:
@@ -99,7 +103,7 @@ def vehicle_tyres(case: Case, motion: Motion | None = None):
         return case_tyres(case, motion)
     train = case.train
     n_bogies = case.vehicle.bogie.count
-    return train_tyres([case_tyres(case, motion) for _ in range(train.cars)], train.offsets, n_bogies)
+    return train_tyres([case_tyres(case, motion, k) for k in range(1, train.cars + 1)], train.offsets, n_bogies)
 
 
 def track_surfaces_for(case: Case, speed: float, total_s: float, distance_m: float | None = None):

@@ -139,3 +139,20 @@ def test_the_slack_kernel_is_the_dead_band_with_its_moments():
     force[:] = 0.0
     slack_step(q, np.zeros(12), np.zeros(12), 0.004, np.zeros(2), fc, ic, force, record)
     assert record[2, 0] == pytest.approx(dead_band_remainder(-0.008 + 0.001 * r1[2], 0.0, k, c, s / 2))
+
+
+def test_a_worn_tyre_on_one_car_of_a_train():
+    c = case(train={"cars": 3}, wheels={"radius_offset_mm": {"car2_driving_rear_2_left": -3.0,
+                                                             "driving_front_1_right": -1.0}})
+    tyres = {t.name: t.radius for t in vehicle_tyres(c)}
+    r0 = c.vehicle.driving_tyre.radius
+    assert tyres["car2_driving_rear_2_left"] == pytest.approx(r0 - 3e-3)
+    assert tyres["car1_driving_rear_2_left"] == tyres["car3_driving_rear_2_left"] == r0
+    assert all(tyres[f"car{k}_driving_front_1_right"] == pytest.approx(r0 - 1e-3) for k in (1, 2, 3))
+
+
+def test_a_worn_tyre_beyond_the_train_is_refused():
+    assert refusal(train={"cars": 2}, wheels={"radius_offset_mm": {"car3_driving_rear_2_left": -3.0}}) == (
+        "t.yaml: wheels.radius_offset_mm.car3_driving_rear_2_left: car 3 is beyond the train's cars 1-2 (train.cars)")
+    wrong = refusal(train={"cars": 2}, wheels={"radius_offset_mm": {"car1_guide_front_1_left": 1.0}})
+    assert "car1_guide_front_1_left: not a driving tyre" in wrong
