@@ -96,6 +96,9 @@ def cmd_modes(args) -> int:
     lo, hi = case.vehicle.speed_range_kmh
     if not lo <= speed <= hi:
         raise UsageError(f"--speed: {speed:g} km/h is outside the vehicle's range {lo:g}-{hi:g} km/h")
+    if args.plot and case.train is not None:
+        raise UsageError(f"--plot: the mode drawings are of one car; a train's modes ({case.source}: train) are "
+                         "listed (and given with --json), not drawn")
     found = case_modes(case, speed)
     if args.plot:
         _plot_modes(case, speed, found, args.plot)

@@ -51,7 +51,7 @@ class Mode:
 
 
 #: A rigid body's coordinate label: ``carbody_bounce``, ``bogie_front_pitch``.
-BODY_MOTION = re.compile(r"^(carbody|bogie_[a-z]+)_(surge|lateral|bounce|roll|pitch|yaw)$")
+BODY_MOTION = re.compile(r"^((?:car\d+_)?(?:carbody|bogie_[a-z]+))_(surge|lateral|bounce|roll|pitch|yaw)$")
 #: Shares below this are left out of :func:`energy_shares` (rounded to 4 decimals).
 SHARE_SHOWN = 5e-4
 
@@ -182,7 +182,7 @@ def modes(linear: LinearModel, min_frequency_hz: float = 0.05) -> list[Mode]:
     used: set[str] = set()
     for f, zeta, shape, energy in out:
         label = linear.labels[int(np.argmax(energy))]
-        if label.startswith("spin_"):
+        if label.startswith("spin_") or re.match(r"car\d+_spin_", label):
             continue
         result.append(Mode(_unique_label(label, used), f, zeta, shape, energy_shares(energy, linear.labels)))
     return result
@@ -194,7 +194,7 @@ def _unique_label(label: str, used: set[str]) -> str:
     if label in used:
         for a, b in (("front", "rear"), ("rear", "front")):
             other = label.replace(f"bogie_{a}_", f"bogie_{b}_")
-            if label.startswith(f"bogie_{a}_") and other not in used:
+            if f"bogie_{a}_" in label and other not in used:
                 label = other
                 break
         else:

@@ -98,6 +98,12 @@ class LinearSystem:
         self.case = case
         self.speed_kmh = float(speed_kmh)
         self.speed = self.speed_kmh / 3.6
+        if case.train is not None:
+            from monorail_exu.errors import CaseError
+
+            raise CaseError(f"{case.source}: train: the linear path's frequency responses (a linear study, "
+                            "diagnose) are of one car so far; a train's modes are (monorail-exu modes), and a train "
+                            "runs in the time domain (monorail-exu run)")
         model = model_for_case(case, speed_kmh)
         tyres = model.tyres
         self.tyre_names = list(tyres.names)

@@ -12,7 +12,6 @@ from dataclasses import replace
 import numpy as np
 
 from monorail_exu.config.case import Case
-from monorail_exu.errors import CaseError
 from monorail_exu.guideway.case_coupling import case_coupling, case_guideway, with_joints
 from monorail_exu.inputs.beam import beam_features
 from monorail_exu.inputs.excitation import tabulate_inputs
@@ -165,7 +164,8 @@ def model_for_case(case: Case, speed_kmh: float | None, duration_s: float | None
         defects, all faded in over :func:`ramp_duration`) is tabulated on
         ``round(duration_s / solver.step_s) + 1`` steps and the tyre forces are recorded.
         None (default): the model to linearize, built ``linear_only`` (no excitation, no
-        sensors, no pre-step; see :func:`~monorail_exu.model.builder.build_model`).
+        sensors, no pre-step; see :func:`~monorail_exu.model.builder.build_model`); a train's too
+        (its modes; the linear path's frequency responses refuse it).
     guideway : Guideway, optional
         A flexible guideway in place of the case's ``track.guideway`` (default: the case's; absent
         there, the rigid beam). Its modes are integrated with the car
@@ -177,16 +177,13 @@ def model_for_case(case: Case, speed_kmh: float | None, duration_s: float | None
     """
     step = case.solver.step_s
     if duration_s is None:
-        if case.train is not None:
-            raise CaseError(f"{case.source}: train: the linearized model (the linear path, modes and diagnose) "
-                            "is of one car so far; run a train in the time domain (monorail-exu run)")
-        tyres = case_tyres(case)
+        tyres = vehicle_tyres(case)
         case.refuse_curved_route("the linearized model (the linear path, modes and diagnose)")
         case.refuse_guideway("the linearized model (the linear path, modes and diagnose)")
         speed = speed_kmh / 3.6
         time = np.arange(STATIC_STEPS + 1) * step
         inputs = tabulate_inputs(tyres, speed, time, step)
-        return build_model(case.vehicle, speed_kmh, inputs, tyre_specs=tyres, linear_only=True)
+        return build_model(case.vehicle, speed_kmh, inputs, tyre_specs=tyres, linear_only=True, train=case.train)
     time = np.arange(int(round(duration_s / step)) + 1) * step
     motion = case_motion(case, time, speed_kmh)
     tyres = vehicle_tyres(case, motion)

@@ -31,7 +31,8 @@ class LinearModel:
     M, C, K : ndarray, shape (n, n)
         kg (kg m^2), N s/m, N/m and their rotational counterparts.
     labels : list of str
-        ``carbody_bounce``, ``bogie_front_pitch``, ``spin_3`` ... per coordinate.
+        ``carbody_bounce``, ``bogie_front_pitch``, ``spin_3`` ... per coordinate (a train's
+        ``car<k>_carbody_bounce``, ``car<k>_spin_3``).
     speed : float
         m/s.
     """
@@ -48,15 +49,19 @@ def coordinate_labels(model: Model) -> list[str]:
     mbs = model.mbs
     n = mbs.systemData.ODE2Size()
     labels = [""] * n
-    nodes = [("carbody", model.body_nodes["carbody"])]
-    nodes += [(f"bogie_{BOGIES[i]}", node) for i, node in enumerate(model.body_nodes["bogies"])]
-    for body, node in nodes:
-        start = mbs.GetNodeODE2Index(node)
-        for k, dof in enumerate(DOF_NAMES):
-            labels[start + k] = f"{body}_{dof}"
+    cars = model.car_nodes if model.train is not None else [model.body_nodes]
+    for c, car in enumerate(cars):   # a train's bodies named car<k>_<body>_<motion>
+        prefix = "" if model.train is None else f"car{c + 1}_"
+        nodes = [("carbody", car["carbody"])]
+        nodes += [(f"bogie_{BOGIES[i]}", node) for i, node in enumerate(car["bogies"])]
+        for body, node in nodes:
+            start = mbs.GetNodeODE2Index(node)
+            for k, dof in enumerate(DOF_NAMES):
+                labels[start + k] = f"{prefix}{body}_{dof}"
     start = mbs.GetNodeODE2Index(model.body_nodes["spin"])
+    per_car = model.tyres.n_spin // model.n_cars
     for k in range(model.tyres.n_spin):
-        labels[start + k] = f"spin_{k}"
+        labels[start + k] = f"spin_{k}" if model.train is None else f"car{k // per_car + 1}_spin_{k % per_car}"
     tyres = model.tyres
     lag_names = [f"lag_{tyres.names[i]}" for i in tyres.lag_lat] + [f"lag_x_{tyres.names[i]}" for i in tyres.lag_lon]
     for k, name in zip(np.asarray(model.tyre_coordinates)[tyres.lag], lag_names):

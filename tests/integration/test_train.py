@@ -183,3 +183,48 @@ def test_within_the_slack_the_linear_connector_s_force_is_taken_back():
     reported = -solution.coupler_force[(1, 2)][steady, 0]
     assert reported == pytest.approx(linear - 1e7 * 0.005, rel=1e-12)
     assert 15e3 < float(np.mean(reported)) < 25e3   # about 35 t at 0.53 m/s^2 plus the running resistance
+
+
+def test_surge_modes_of_a_train_with_soft_couplers_are_the_mass_chain_s():
+    """Couplers of 1e5 N/m (undamped), far softer than the traction links (2e6 N/m) and below every
+    suspension mode: the six cars surge as a chain of masses m (each car's 34 t plus its four axles'
+    surge mass J_a / R_a^2) on springs k, whose modes are 2 sqrt(k / m) sin(j pi / 2N), j = 1..N-1."""
+    from monorail_exu.linear.modes import case_modes
+
+    k = 1e5
+    c = Case.from_dict({"format": "monorail-case/1", "run": {"speeds_kmh": [60.0]},
+                        "train": {"cars": 6, "coupler": {"longitudinal_stiffness": k, "longitudinal_damping": 0.0}}})
+    v = c.vehicle
+    axle_radius = v.driving_tyre.radius - v.static_tyre_deflection
+    m = v.total_mass + 4 * (2 * v.driving_tyre.spin_inertia) / axle_radius**2
+    chain = [2 * np.sqrt(k / m) * np.sin(j * np.pi / 12) / (2 * np.pi) for j in range(1, 6)]
+    modes = case_modes(c, 60.0)
+    surge = [mode for mode in modes if mode.label.split("_", 1)[1].startswith("carbody_surge")][:5]
+    assert [mode.frequency_hz for mode in surge] == pytest.approx(chain, rel=0.01)
+    # measured: +0.02, -0.12, -0.30, -0.47, -0.62 % (0.1395 ... 0.5173 Hz against 0.1395 ... 0.5205 Hz)
+    assert all(mode.label.startswith("car") for mode in modes)   # every mode names its car
+    assert {mode.label.split("_", 1)[0] for mode in modes} >= {f"car{k}" for k in range(1, 7)}
+
+
+def test_the_linear_path_refuses_a_train():
+    from monorail_exu.errors import CaseError
+    from monorail_exu.linear.system import LinearSystem
+
+    with pytest.raises(CaseError, match="train: the linear path's frequency responses"):
+        LinearSystem(case({"cars": 2}), 60.0)
+
+
+def test_modes_of_a_train_on_the_command_line(tmp_path, capsys):
+    import json
+
+    from monorail_exu.cli.main import main
+
+    path = tmp_path / "t.yaml"
+    path.write_text("format: monorail-case/1\nrun: {speeds_kmh: [60]}\ntrain: {cars: 2}\n")
+    assert main(["modes", str(path), "--json"]) == 0
+    labels = [m["label"] for m in json.loads(capsys.readouterr().out)["modes"]]
+    assert {label.split("_", 1)[0] for label in labels} == {"car1", "car2"}
+    assert any(label.endswith("carbody_bounce") for label in labels)
+    assert main(["modes", str(path), "--plot", str(tmp_path / "p")]) == 2
+    assert "--plot: the mode drawings are of one car" in capsys.readouterr().err
+    assert not (tmp_path / "p").exists()
