@@ -115,6 +115,7 @@ class Case:
             problems.append(f"{src}: solver.step_s: {self.solver.step_s:g} s is too long (at most 0.01 s)")
         problems += self._memory_problems()
         problems += self._route_problems()
+        problems += self._train_problems()
         if self.track.guideway is not None:
             problems += guideway_problems(self.track.guideway, self.vehicle, f"{src}: track.guideway")
         if self.track.profile_csv is not None:
@@ -126,9 +127,15 @@ class Case:
         from monorail_exu.model.layout import tyre_layout
         tyre_names |= {t.name for t in tyre_layout(self.vehicle) if t.kind == "driving"}
         for name, value in self.wheels.radius_offset_mm.items():
-            if name not in tyre_names or not name.startswith("driving_"):
+            car, own = _car_tyre(name)
+            if own not in tyre_names or not own.startswith("driving_"):
                 problems.append(f"{src}: wheels.radius_offset_mm.{name}: not a driving tyre "
-                                "(driving_<front|rear>_<1|2>_<left|right>)")
+                                "(driving_<front|rear>_<1|2>_<left|right>, on one car of a train "
+                                "car<k>_driving_...)")
+            elif car is not None and not 1 <= car <= self.n_cars:
+                problems.append(f"{src}: wheels.radius_offset_mm.{name}: car {car} is beyond the "
+                                + (f"train's cars 1-{self.n_cars} (train.cars)" if self.model.train is not None
+                                   else "case's one car (no train section)"))
             elif abs(value) > 50:
                 problems.append(f"{src}: wheels.radius_offset_mm.{name}: {value:g} mm is more than 50 mm")
         for i, d in enumerate(self.wheels.out_of_round):
@@ -167,7 +174,8 @@ class Case:
         steps = (run.run_in_s + run.duration_s) / self.solver.step_s
         samples = run.duration_s * run.sample_rate_hz
         guideway = guideway_run_bytes(self.track.guideway, run, self.vehicle, steps, samples)
-        if steps * BYTES_PER_STEP + samples * BYTES_PER_SAMPLE + guideway <= MEMORY_BUDGET_BYTES:
+        cars = self.n_cars   # every car has its own sensors, tyres and inputs
+        if cars * (steps * BYTES_PER_STEP + samples * BYTES_PER_SAMPLE) + guideway <= MEMORY_BUDGET_BYTES:
             return []
         on_guideway = (f" and {guideway / 2**30:.3g} GiB for the guideway's modes and mid-span channels"
                        if guideway else "")
@@ -193,6 +201,51 @@ class Case:
             out.append(f"{src}: run.speed_profile[{i}]: {what} (at run.jerk_limit_m_s3 "
                        f"{self.run.jerk_limit_m_s3:g}), more than the driving tyres' adhesion allows, "
                        f"U_max g = {adhesion:.3g} m/s^2 (driving_tyre.friction)")
+        return out
+
+    # train ------------------------------------------------------------------------------
+    @property
+    def n_cars(self) -> int:
+        """Number of cars simulated: ``train.cars``, 1 without a train."""
+        return 1 if self.model.train is None else self.model.train.cars
+
+    @property
+    def train(self):
+        """The case's :class:`~monorail_exu.model.train.Train` (cars, spacing, coupler), or None for one car."""
+        if self.model.train is None:
+            return None
+        from monorail_exu.model.train import train_of
+
+        return train_of(self.vehicle, self.model.train)
+
+    def _train_problems(self) -> list[str]:
+        """What a train refuses: overlapping cars, out-of-round on a car beyond the train, and the features a
+        train does not run with yet (one line each)."""
+        src, t = self.source, self.model.train
+        cars = self.n_cars
+        out = [f"{src}: wheels.out_of_round[{i}].car: car {d.car} is beyond the "
+               + (f"train's cars 1-{cars} (train.cars)" if t is not None else "case's one car (no train section)")
+               for i, d in enumerate(self.wheels.out_of_round) if d.car is not None and d.car > cars]
+        if t is None:
+            return out
+        length = self.vehicle.car_body.length
+        if t.car_spacing_m is not None and t.car_spacing_m <= length:
+            out.append(f"{src}: train.car_spacing_m: {t.car_spacing_m:g} m is not more than the car body's length "
+                       f"{length:g} m (car_body.length): the cars would overlap")
+        for i, k in enumerate(t.powered or []):
+            if k > t.cars:
+                out.append(f"{src}: train.powered[{i}]: car {k} is beyond the train's cars 1-{t.cars} (train.cars)")
+            elif k in t.powered[:i]:
+                out.append(f"{src}: train.powered[{i}]: car {k} is named twice")
+        unsupported = [
+            ("track.route", any(seg.type != "straight" for seg in self.track.route), "a curved route"),
+            ("track.guideway", self.track.guideway is not None, "a flexible guideway"),
+            ("car_body.bending.enabled", self.vehicle.car_body.bending.enabled, "the car body's bending mode"),
+            ("air_spring.model", self.vehicle.air_spring.model == "reservoir", "reservoir air springs"),
+        ]
+        for key, present, what in unsupported:
+            if present:
+                out.append(f"{src}: {key}: a train (train.cars: {t.cars}) does not run with {what} yet")
         return out
 
     # route ------------------------------------------------------------------------------
@@ -271,6 +324,14 @@ class Case:
 
     def __repr__(self) -> str:
         return f"Case({self.name!r}, vehicle={self.vehicle.name!r}, speeds_kmh={self.run.speeds_kmh})"
+
+
+def _car_tyre(name: str) -> tuple[int | None, str]:
+    """``car2_driving_front_1_left`` -> (2, ``driving_front_1_left``); a name without a car prefix -> (None, name)."""
+    import re
+
+    m = re.fullmatch(r"car(\d+)_(.+)", name)
+    return (int(m.group(1)), m.group(2)) if m else (None, name)
 
 
 def split_vehicle_key(key: str) -> tuple[str, str] | None:

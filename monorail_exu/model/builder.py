@@ -66,6 +66,7 @@ from monorail_exu.model.layout import (
 )
 from monorail_exu.model.step_kernel import pack_step_constants, tyre_step
 from monorail_exu.model.traction import holding_brake_damping, resistance_torques, spin_load_per_acceleration
+from monorail_exu.model.train import car_prefix
 from monorail_exu.model.tyres import RollingTyreSet
 
 log = logging.getLogger(__name__)
@@ -131,6 +132,17 @@ class Model:
     bogie_rotation_sensors: list = field(default_factory=list)
     # a flexible guideway (guideway/coupling.py): its modes integrated with the car, step by step
     guideway: object = None
+    # a train (model/train.py): its cars' nodes (one dict per car, as body_nodes) and couplers' force sensors
+    train: object = None
+    car_nodes: list = field(default_factory=list)
+    coupler_sensors: dict = field(default_factory=dict)   # (k, k + 1) -> sensor of the coupler's force
+    slack_object: int | None = None          # couplers with slack (model/coupler_slack.py): the remainders' carrier
+    slack_record: np.ndarray | None = None   # and each coupler's remainder per grid time, N
+
+    @property
+    def n_cars(self) -> int:
+        """Number of cars of the model (1 without a train)."""
+        return 1 if self.train is None else self.train.cars
 
     @property
     def step(self) -> float:
@@ -164,7 +176,7 @@ def build_model(vehicle: Vehicle, speed_kmh: float, inputs: TyreInputs, harmonic
                 radius_deviation: bool = False, ramp_s: float = 0.0, record_forces: bool = True,
                 tyre_specs=None, motion=None, frame_table: np.ndarray | None = None,
                 connector_rotation: np.ndarray | None = None, linear_only: bool = False,
-                guideway=None) -> Model:
+                guideway=None, train=None) -> Model:
     """Build and assemble the vehicle at one speed, in static equilibrium.
 
     Parameters
@@ -198,6 +210,11 @@ def build_model(vehicle: Vehicle, speed_kmh: float, inputs: TyreInputs, harmonic
     guideway : BeamCoupling, optional
         A flexible guideway (:class:`~monorail_exu.guideway.coupling.BeamCoupling`): its modes are
         integrated with the car in the pre-step and the tyre forces are recorded. None: the rigid beam.
+    train : Train, optional
+        A train (:class:`~monorail_exu.model.train.Train`): its cars, each the full vehicle with its bodies
+        at its own offset along x, coupled end to end; ``tyre_specs`` are then all cars' tyres
+        (:func:`~monorail_exu.model.train.train_tyres`) and the sensors and air springs are named
+        ``car<k>_<name>``. None: one car, named as ever.
     linear_only : bool
         Build only what the linearization reads (:mod:`monorail_exu.model.linearize`): the
         same bodies, connectors and tyre element, but no sensors and no pre-step, so the
@@ -211,21 +228,43 @@ def build_model(vehicle: Vehicle, speed_kmh: float, inputs: TyreInputs, harmonic
     mbs = SC.AddSystem()
     c_pos, b_pos = carbody_cog(vehicle), bogie_cogs(vehicle)
     cb = vehicle.car_body
-    nC, oC = _rigid_body(mbs, cb.mass, cb.inertia, c_pos, vehicle.gravity)
-    bogies = [_rigid_body(mbs, vehicle.bogie.mass, vehicle.bogie.inertia, p, vehicle.gravity) for p in b_pos]
-    bogie_nodes = [n for n, _ in bogies]
-    bogie_bodies = [o for _, o in bogies]
-    spring_sensors = _add_air_springs(mbs, vehicle, oC, bogie_bodies, with_sensors=not linear_only)
-    _add_traction_links(mbs, vehicle, oC, bogie_bodies)
-    _add_mean_position_restraint(mbs, vehicle, oC)
+    offsets = [0.0] if train is None else [float(x) for x in train.offsets]
+    prefixes = [""] if train is None else [car_prefix(k + 1) for k in range(train.cars)]
+    cars = []   # per car: car-body node and body, bogie nodes and bodies
+    spring_sensors = {}
+    for x, prefix in zip(offsets, prefixes):
+        shift = np.array([x, 0.0, 0.0])
+        nC, oC = _rigid_body(mbs, cb.mass, cb.inertia, c_pos + shift, vehicle.gravity)
+        bogies = [_rigid_body(mbs, vehicle.bogie.mass, vehicle.bogie.inertia, p + shift, vehicle.gravity)
+                  for p in b_pos]
+        cars.append({"carbody": nC, "carbody_body": oC, "bogies": [n for n, _ in bogies],
+                     "bogie_bodies": [o for _, o in bogies]})
+        spring_sensors.update(_add_air_springs(mbs, vehicle, oC, cars[-1]["bogie_bodies"],
+                                               with_sensors=not linear_only, prefix=prefix))
+        _add_traction_links(mbs, vehicle, oC, cars[-1]["bogie_bodies"])
+        _add_mean_position_restraint(mbs, vehicle, oC, shift)
+    nC, oC = cars[0]["carbody"], cars[0]["carbody_body"]
+    bogie_nodes = [n for car in cars for n in car["bogies"]]
+    cogs = np.vstack([b_pos + np.array([x, 0.0, 0.0]) for x in offsets]) if train is not None else b_pos
     specs = tyre_specs if tyre_specs is not None else tyre_layout(vehicle)
-    tyres = RollingTyreSet(specs, n_bogies=len(b_pos), cog=b_pos, speed=speed)
-    oT, nS, K_lin, C_lin = _add_tyres(mbs, vehicle, tyres, bogie_nodes)
+    tyres = RollingTyreSet(specs, n_bogies=len(bogie_nodes), cog=cogs, speed=speed)
+    oT, nS, K_lin, C_lin = _add_tyres(mbs, vehicle, tyres, bogie_nodes, sparse=train is not None and train.cars > 1)
     bending = _add_bending_mode(mbs, vehicle, nC, bogie_nodes, not linear_only) if cb.bending.enabled else None
     reservoir = (add_reservoir_branches(mbs, vehicle, nC, bogie_nodes, bending)
                  if vehicle.air_spring.model == "reservoir" else None)
-    sensors = {} if linear_only else _add_sensors(mbs, vehicle, oC, bogie_bodies)
-    frame = _add_frame_loads(mbs, nC, bogie_nodes) if frame_table is not None else (None, None)
+    sensors = {}
+    if not linear_only:
+        for car, prefix in zip(cars, prefixes):
+            sensors.update(_add_sensors(mbs, vehicle, car["carbody_body"], car["bogie_bodies"], prefix))
+    coupler_sensors = _add_couplers(mbs, vehicle, train, cars, not linear_only) if train is not None else {}
+    slack = train is not None and train.cars > 1 and train.coupler.slack_mm > 0 and not linear_only
+    if slack:
+        from monorail_exu.model.frame_loads import add_frame_load_element
+
+        slack_object = add_frame_load_element(mbs, [car["carbody"] for car in cars])
+    bogie_nodes = cars[0]["bogies"]
+    frame = (_add_frame_loads(mbs, nC, bogie_nodes, [[car["carbody"], *car["bogies"]] for car in cars])
+             if frame_table is not None else (None, None))
     turned = connector_rotation is not None and frame_table is not None and not linear_only
     bogie_rotations = [_rotation_sensor(mbs, n) for n in bogie_nodes] if turned else []
 
@@ -233,7 +272,8 @@ def build_model(vehicle: Vehicle, speed_kmh: float, inputs: TyreInputs, harmonic
     ltg = np.array(mbs.systemData.GetObjectLTGODE2(oT), dtype=int)
     model = Model(SC, mbs, vehicle, speed, tyres, oT, ltg, K_lin, C_lin, inputs, sensors, spring_sensors,
                   {"carbody": nC, "bogies": bogie_nodes, "spin": nS}, bending, list(harmonics),
-                  radius_deviation, ramp_s, reservoir=reservoir, motion=motion, guideway=guideway)
+                  radius_deviation, ramp_s, reservoir=reservoir, motion=motion, guideway=guideway, train=train,
+                  car_nodes=cars, coupler_sensors=coupler_sensors)
     model.frame_object, model.carbody_roll_sensor = frame
     model.frame_table = frame_table
     if turned:
@@ -244,12 +284,17 @@ def build_model(vehicle: Vehicle, speed_kmh: float, inputs: TyreInputs, harmonic
                                                              len(frame_table), len(bogie_nodes))
     if not linear_only:
         model.pre_step = _make_pre_step(model, record_forces or guideway is not None)
+        if slack:
+            model.slack_object = slack_object
+            model.pre_step = _with_coupler_slack(model, model.pre_step)
         mbs.SetPreStepUserFunction(model.pre_step)
     return model
 
 
-def _add_air_springs(mbs, vehicle: Vehicle, carbody, bogie_bodies, with_sensors: bool = True) -> dict:
-    """Air springs, preloaded to carry the car body; returns their deflection sensors."""
+def _add_air_springs(mbs, vehicle: Vehicle, carbody, bogie_bodies, with_sensors: bool = True,
+                     prefix: str = "") -> dict:
+    """Air springs, preloaded to carry the car body; returns their deflection sensors (named ``prefix`` plus
+    the spring's name)."""
     c_pos, b_pos = carbody_cog(vehicle), bogie_cogs(vehicle)
     sensors = {}
     for conn in connectors(vehicle):
@@ -258,7 +303,7 @@ def _add_air_springs(mbs, vehicle: Vehicle, carbody, bogie_bodies, with_sensors:
         obj = _spring(mbs, bogie_bodies[conn.bogie], b_pos[conn.bogie], carbody, c_pos, conn.point,
                       conn.stiffness, conn.damping, offset=conn.offset)
         if with_sensors:
-            sensors[conn.name] = mbs.AddSensor(SensorObject(
+            sensors[prefix + conn.name] = mbs.AddSensor(SensorObject(
                 objectNumber=obj, outputVariableType=exu.OutputVariableType.Displacement,
                 storeInternal=True, writeToFile=False))
     return sensors
@@ -273,19 +318,49 @@ def _add_traction_links(mbs, vehicle: Vehicle, carbody, bogie_bodies) -> None:
                     conn.stiffness, conn.damping)
 
 
-def _add_mean_position_restraint(mbs, vehicle: Vehicle, carbody) -> None:
-    """A very soft restraint of the car's mean longitudinal position (far below 0.1 Hz)."""
+def _add_mean_position_restraint(mbs, vehicle: Vehicle, carbody, shift=None) -> None:
+    """A very soft restraint of the car's mean longitudinal position (far below 0.1 Hz); ``shift`` (m) is
+    the car's place in a train."""
     w_r = 2 * np.pi * vehicle.mean_position_restraint_hz
-    c_pos = carbody_cog(vehicle)
+    c_pos = carbody_cog(vehicle) if shift is None else carbody_cog(vehicle) + shift
     ground = mbs.AddObject(ObjectGround(referencePosition=[0.0, 0.0, 0.0]))
     _spring(mbs, ground, np.zeros(3), carbody, c_pos, c_pos, (vehicle.total_mass * w_r**2, 0.0, 0.0),
             (0.0, 0.0, 0.0))
 
 
-def _add_tyres(mbs, vehicle: Vehicle, tyres: RollingTyreSet, bogie_nodes):
+def _add_couplers(mbs, vehicle: Vehicle, train, cars: list[dict], with_sensors: bool) -> dict:
+    """The couplers of a train (:mod:`monorail_exu.model.train`): a Cartesian spring-damper between the car
+    bodies of each adjacent pair, car k's marker first, both at the middle of the gap between them.
+    Returns (k, k + 1) -> the sensor of its force (N, global axes; Exudyn's k e + c e' with e the
+    rear car's end less the front car's), or -1 without sensors."""
+    from monorail_exu.model.train import coupler_point, coupler_stiffness
+
+    c_pos = carbody_cog(vehicle)
+    stiffness, damping = coupler_stiffness(train)
+    out = {}
+    for k, k1 in train.couplers:
+        front, rear = cars[k - 1], cars[k1 - 1]
+        pos0 = c_pos + np.array([train.offsets[k - 1], 0.0, 0.0])
+        pos1 = c_pos + np.array([train.offsets[k1 - 1], 0.0, 0.0])
+        obj = _spring(mbs, front["carbody_body"], pos0, rear["carbody_body"], pos1, coupler_point(vehicle, train, k),
+                      stiffness, damping)
+        out[(k, k1)] = (mbs.AddSensor(SensorObject(objectNumber=obj, outputVariableType=exu.OutputVariableType.Force,
+                                                   storeInternal=True, writeToFile=False)) if with_sensors else -1)
+    return out
+
+
+def _sparse_container(a: np.ndarray):
+    """A matrix as Exudyn's sparse matrix container (its nonzero triplets)."""
+    container = exu.MatrixContainer()
+    container.SetWithDenseMatrix(a, useDenseMatrix=False)
+    return container
+
+
+def _add_tyres(mbs, vehicle: Vehicle, tyres: RollingTyreSet, bogie_nodes, sparse: bool = False):
     """All tyres as one ObjectGenericODE2 on the bogie nodes and the spin coordinates (one per axle,
     or per driving tyre with independent wheels): spin inertia (each coordinate's tyres' together),
-    the tyre set's linearization, the preload as force vector."""
+    the tyre set's linearization, the preload as force vector. ``sparse``: its matrices as sparse
+    containers (a train's; one car keeps the dense matrices it always had)."""
     nS = mbs.AddNode(NodeGenericODE2(referenceCoordinates=[0.0] * tyres.n_spin,
                                      initialCoordinates=[0.0] * tyres.n_spin,
                                      initialCoordinates_t=[0.0] * tyres.n_spin,
@@ -305,18 +380,24 @@ def _add_tyres(mbs, vehicle: Vehicle, tyres: RollingTyreSet, bogie_nodes):
     K_restraint[spin, spin] = np.diag(tyres.spin_inertia) * w_r**2
     zero = np.zeros(tyres.n_q)
     f0 = tyres.forces(zero, zero, np.zeros(tyres.n), np.zeros(tyres.n), resistance=0.0)
-    oT = mbs.AddObject(ObjectGenericODE2(nodeNumbers=nodes, massMatrix=M,
-                                         stiffnessMatrix=K_lin + K_restraint, dampingMatrix=C_lin,
+    matrices = [M, K_lin + K_restraint, C_lin]
+    if sparse:   # a train's tyre element is block diagonal, car by car: Exudyn then skips its zeros
+        matrices = [_sparse_container(a) for a in matrices]
+    oT = mbs.AddObject(ObjectGenericODE2(nodeNumbers=nodes, massMatrix=matrices[0],
+                                         stiffnessMatrix=matrices[1], dampingMatrix=matrices[2],
                                          forceVector=list(f0)))
     return oT, nS, K_lin, C_lin
 
 
-def _add_frame_loads(mbs, carbody_node, bogie_nodes):
+def _add_frame_loads(mbs, carbody_node, bogie_nodes, cars=None):
     """A moving frame (a curved route, a speed profile): the carrier of its frame loads and a
-    sensor of the car body's rotation (its roll relative to the beam). Returns (object, sensor)."""
+    sensor of the car body's rotation (its roll relative to the beam). Returns (object, sensor).
+    ``cars`` (a train): every car's nodes (car body, bogies), car after car, all on the one carrier
+    (its table then holds each car's columns in turn); the sensor is car 1's."""
     from monorail_exu.model.frame_loads import add_frame_load_element
 
-    obj = add_frame_load_element(mbs, [carbody_node, *bogie_nodes])
+    nodes = [carbody_node, *bogie_nodes] if cars is None or len(cars) == 1 else [n for car in cars for n in car]
+    obj = add_frame_load_element(mbs, nodes)
     return obj, _rotation_sensor(mbs, carbody_node)
 
 
@@ -326,14 +407,15 @@ def _rotation_sensor(mbs, node) -> int:
                                     storeInternal=True, writeToFile=False))
 
 
-def _add_sensors(mbs, vehicle: Vehicle, carbody, bogie_bodies) -> dict:
-    """Acceleration sensors at the positions of the vehicle's ``sensors`` section."""
+def _add_sensors(mbs, vehicle: Vehicle, carbody, bogie_bodies, prefix: str = "") -> dict:
+    """Acceleration sensors at the positions of the vehicle's ``sensors`` section (named ``prefix`` plus the
+    sensor's name)."""
     c_pos, b_pos = carbody_cog(vehicle), bogie_cogs(vehicle)
     sensors = {}
     for name, position in vehicle.sensors.items():
         body, b = sensor_body(name)
         obj, ref = (carbody, c_pos) if body == "carbody" else (bogie_bodies[b], b_pos[b])
-        sensors[name] = mbs.AddSensor(SensorBody(
+        sensors[prefix + name] = mbs.AddSensor(SensorBody(
             bodyNumber=obj, localPosition=list(np.asarray(position) - ref),
             outputVariableType=exu.OutputVariableType.Acceleration, storeInternal=True, writeToFile=False))
     return sensors
@@ -402,8 +484,14 @@ def _make_pre_step(model: Model, record: bool):
     # Q(q*) + K q* + C q*' as one product over (f_n, f_s, f_x, q*, q*')
     force_map = np.hstack([tyres.force_matrix, model.K_lin, model.C_lin])
     motion = model.motion
-    spin_load = spin_load_per_acceleration(model.vehicle, tyres) if motion is not None else None
-    resistance = resistance_torques(model.vehicle, tyres) if motion is not None else None
+    spin_load = resistance = None
+    if motion is not None and model.train is not None:   # the motored cars' traction for the whole train
+        from monorail_exu.model.train import train_traction
+
+        spin_load, resistance = train_traction(model.vehicle, tyres, model.train, tyres.n // model.train.cars)
+    elif motion is not None:
+        spin_load = spin_load_per_acceleration(model.vehicle, tyres)
+        resistance = resistance_torques(model.vehicle, tyres)
     hold = holding_brake_damping(tyres, inputs.step) if motion is not None else None
     floats, ints = pack_step_constants(tyres, force_map, model.tyre_coordinates, inputs.step, model.ramp_s,
                                        model.harmonics, model.radius_deviation, n_t, record, spin_load,
@@ -455,6 +543,45 @@ def _make_pre_step(model: Model, record: bool):
     if model.frame_object is None:
         return pre_step
     return _with_frame_loads(model, pre_step)
+
+
+def _with_coupler_slack(model: Model, pre_step):
+    """The pre-step of a train whose couplers have slack: ``pre_step``, then every coupler's dead-band
+    remainder in one compiled call (:func:`~monorail_exu.model.coupler_slack.slack_step`) and one more
+    force vector set; the remainders are recorded in ``model.slack_record``."""
+    from monorail_exu.model.coupler_slack import pack_slack_constants, slack_step
+    from monorail_exu.model.train import coupler_point
+
+    train, vehicle, mbs = model.train, model.vehicle, model.mbs
+    c_pos = carbody_cog(vehicle)
+    arms = []
+    for k, k1 in train.couplers:
+        point = coupler_point(vehicle, train, k)
+        arms.append((point - (c_pos + np.array([train.offsets[k - 1], 0.0, 0.0])),
+                     point - (c_pos + np.array([train.offsets[k1 - 1], 0.0, 0.0]))))
+    ltg = np.array(mbs.systemData.GetObjectLTGODE2(model.slack_object), dtype=int)
+    n_t = len(model.inputs.time)
+    cp = train.coupler
+    floats, ints = pack_slack_constants(arms, ltg, cp.longitudinal_stiffness, cp.longitudinal_damping,
+                                        cp.slack_mm * 1e-3, model.inputs.step, n_t)
+    model.slack_record = np.zeros((n_t, len(arms)))
+    record, obj, sd = model.slack_record, model.slack_object, mbs.systemData
+    force = np.zeros(6 * train.cars)
+    clock = np.zeros(2)
+    set_parameter = mbs.SetObjectParameter
+
+    def slack_pre_step(mbs_, t):
+        pre_step(mbs_, t)
+        try:
+            slack_step(sd.GetODE2Coordinates(), sd.GetODE2Coordinates_t(), sd.GetODE2Coordinates_tt(), t, clock,
+                       floats, ints, force, record)
+            set_parameter(obj, "forceVector", force)
+        except BaseException as exc:   # as in the tyres' pre-step
+            model.pre_step_error = what_was_raised(exc)
+            raise
+        return True
+
+    return slack_pre_step
 
 
 def what_was_raised(exc: BaseException) -> BaseException:

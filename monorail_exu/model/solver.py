@@ -90,10 +90,11 @@ class Solution:
     side_force: np.ndarray | None = None          # slip-axis force per grid time and tyre, N
     longitudinal_force: np.ndarray | None = None  # longitudinal force (driving tyres; 0 others), N
     carbody_rotation: np.ndarray | None = None    # (n, 3) rad, curved routes: the car body's rotation in its frame
+    coupler_force: dict | None = None   # a train: (k, k + 1) -> (n, 3) the coupler's force k e + c e', N
 
 
 def simulation_settings(settings: SolverSettings, end_time: float,
-                        force_scale_n: float | None = None) -> exu.SimulationSettings:
+                        force_scale_n: float | None = None, sparse: bool = False) -> exu.SimulationSettings:
     """Exudyn settings for a batch run: no solution file, sensors stored every step.
 
     Parameters
@@ -104,6 +105,10 @@ def simulation_settings(settings: SolverSettings, end_time: float,
     force_scale_n : float, optional
         The model's weight, N: Newton's absolute tolerance is :func:`newton_absolute_tolerance`
         of it (unless ``settings.newton_absolute_tolerance`` is given); None keeps Exudyn's.
+    sparse : bool
+        Solve the linear systems with Exudyn's sparse solver (EigenSparse) instead of the dense one: a
+        train's (its cars are coupled only at their ends; 6 cars: about 25 % less a step,
+        benchmarks/bench_train.py); one car is faster dense.
     """
     ss = exu.SimulationSettings()
     n = int(round(end_time / settings.step_s))
@@ -120,7 +125,7 @@ def simulation_settings(settings: SolverSettings, end_time: float,
     ss.timeIntegration.adaptiveStep = True
     ss.solution.file.write = False
     ss.solution.sensors.writePeriod = settings.step_s
-    ss.linearSolver.solverType = exu.LinearSolverType.EXUdense
+    ss.linearSolver.solverType = exu.LinearSolverType.EigenSparse if sparse else exu.LinearSolverType.EXUdense
     ss.show.computationTime = False
     ss.show.statistics = False
     return ss
@@ -211,7 +216,9 @@ def solve(model: Model, settings: SolverSettings, end_time: float, record_start_
     if model.pre_step is None:
         raise ValueError("this model was built linear_only (for the linearization): it has no tyre pre-step "
                          "and no sensors; build it with model_for_case(case, speed_kmh, duration_s) to solve it")
-    ss = simulation_settings(settings, end_time, force_scale_n=model.vehicle.total_mass * model.vehicle.gravity)
+    ss = simulation_settings(settings, end_time,
+                             force_scale_n=model.n_cars * model.vehicle.total_mass * model.vehicle.gravity,
+                             sparse=model.n_cars > 1)
     if model.tyres.n_lag:   # massless lag states: M is singular; the start is static equilibrium
         ss.timeIntegration.generalizedAlpha.computeInitialAccelerations = False
     mbs = model.mbs
@@ -253,8 +260,15 @@ def solve(model: Model, settings: SolverSettings, end_time: float, record_start_
     springs = {name: np.asarray(mbs.GetSensorStoredData(s))[:, 1:4] for name, s in model.spring_sensors.items()}
     rotation = (np.asarray(mbs.GetSensorStoredData(model.carbody_roll_sensor))[:, 1:4]
                 if model.carbody_roll_sensor is not None else None)
+    couplers = ({pair: np.asarray(mbs.GetSensorStoredData(s))[:, 1:4] for pair, s in model.coupler_sensors.items()}
+                if model.train is not None else None)
+    if couplers and model.slack_record is not None:   # the dead band's remainder: the force the coupler carries
+        for m, pair in enumerate(sorted(couplers)):
+            rows = np.clip(np.rint(time / model.step).astype(int), 0, len(model.slack_record) - 1)
+            couplers[pair] = couplers[pair].copy()
+            couplers[pair][:, 0] += model.slack_record[rows, m]
     return Solution(time, acc, springs, model.normal_force, model.deflection, wall, reached,
-                    model.side_force, model.longitudinal_force, rotation)
+                    model.side_force, model.longitudinal_force, rotation, couplers)
 
 
 def to_response(solution: Solution, speed_kmh: float, sample_rate_hz: float, t_start: float,
