@@ -24,10 +24,14 @@ log = logging.getLogger(__name__)
 #: Sections of the resolved case left out of the task key: labels, output switches,
 #: and ``scale`` / ``overrides``, whose whole effect is in ``resolved_vehicle``.
 KEY_EXCLUDED = ("name", "description", "output", "scale", "overrides")
-#: Keys of the resolved case left out of the task key while they hold None (absent): a rigid
-#: beam without ``track.guideway`` computes bit for bit what it did before the key existed, so
-#: the tasks cached before it stay valid.
-KEY_EXCLUDED_WHEN_ABSENT = (("track", "guideway"),)
+#: Keys of the resolved case left out of the task key while they hold None (absent), as paths
+#: (``*``: every entry of a list): a case without ``track.guideway``, ``train`` or a wheel
+#: defect's ``car`` computes bit for bit what it did before the key existed, so the tasks
+#: cached before it stay valid.
+KEY_EXCLUDED_WHEN_ABSENT = (("track", "guideway"), ("train",), ("wheels", "out_of_round", "*", "car"))
+#: Sections of the resolved vehicle that act only where the case sets a key, left out of the
+#: task key while it is absent: (case key, vehicle section).
+VEHICLE_SECTIONS_OF = (("train", "coupler"),)
 
 
 def task_key(resolved_case: dict, speed_kmh: float, mode: str, profile_sha256: str | None = None) -> str:
@@ -38,7 +42,8 @@ def task_key(resolved_case: dict, speed_kmh: float, mode: str, profile_sha256: s
     The sections of :data:`KEY_EXCLUDED` are left out (``scale`` and ``overrides``
     act only through ``resolved_vehicle``, which is kept), so that e.g. a scale
     factor of 1.0 shares the base case's task, and so are the keys of
-    :data:`KEY_EXCLUDED_WHEN_ABSENT` while they are None. A measured profile
+    :data:`KEY_EXCLUDED_WHEN_ABSENT` while they are None and the vehicle sections of
+    :data:`VEHICLE_SECTIONS_OF` while their case key is. A measured profile
     (``track.profile_csv``) enters by the digest of its content.
 
     Parameters
@@ -55,14 +60,30 @@ def task_key(resolved_case: dict, speed_kmh: float, mode: str, profile_sha256: s
         64 hex digits.
     """
     data = {k: v for k, v in resolved_case.items() if k not in KEY_EXCLUDED}
-    for section, key in KEY_EXCLUDED_WHEN_ABSENT:
-        if isinstance(data.get(section), dict) and data[section].get(key, "") is None:
-            data[section] = {k: v for k, v in data[section].items() if k != key}
+    for case_key, section in VEHICLE_SECTIONS_OF:
+        vehicle = data.get("resolved_vehicle")
+        if data.get(case_key) is None and isinstance(vehicle, dict) and section in vehicle:
+            data["resolved_vehicle"] = {k: v for k, v in vehicle.items() if k != section}
+    for path in KEY_EXCLUDED_WHEN_ABSENT:
+        data = _without_absent(data, path)
     data["run"] = dict(data.get("run", {}), speeds_kmh=[float(speed_kmh)])
     payload = {"case": data, "mode": mode, "version": __version__}
     if profile_sha256:
         payload["profile_sha256"] = profile_sha256
     return hashlib.sha256(json.dumps(payload, sort_keys=True).encode("utf-8")).hexdigest()
+
+
+def _without_absent(node, path: tuple):
+    """``node`` (a resolved case's dict or list) with the key at ``path`` left out where it is None;
+    copied along the path only, the rest shared."""
+    head, rest = path[0], path[1:]
+    if head == "*":
+        return [_without_absent(x, rest) for x in node] if isinstance(node, list) else node
+    if not isinstance(node, dict) or head not in node:
+        return node
+    if not rest:
+        return {k: v for k, v in node.items() if k != head} if node[head] is None else node
+    return {**node, head: _without_absent(node[head], rest)}
 
 
 def profile_digest(case: Case) -> str | None:
