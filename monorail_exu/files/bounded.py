@@ -104,20 +104,14 @@ def read_limited(path: str | os.PathLike, label: str, error: type[Exception], *,
     status = refuse_irregular(path, label, error, what)
     if status.st_size > max_bytes:
         raise _too_large(label, status.st_size, max_bytes, what, error)
-    try:
-        fd = os.open(path, os.O_RDONLY | getattr(os, "O_NONBLOCK", 0))
-    except OSError as exc:
-        raise error(f"{label}: cannot read ({exc.strerror or exc})") from None
-    with os.fdopen(fd, "rb") as fh:
-        current = os.fstat(fd)
-        if not stat.S_ISREG(current.st_mode):   # replaced between the two looks
-            raise _irregular(label, current.st_mode, what, error)
-        try:
-            data = fh.read(min(current.st_size, max_bytes) + 1)
-            if current.st_size < len(data) <= max_bytes:   # the file grows while it is read
-                data += fh.read(max_bytes + 1 - len(data))
-        except OSError as exc:
-            raise error(f"{label}: cannot read ({exc.strerror or exc})") from None
+
+    def read(fh, size):
+        data = fh.read(min(size, max_bytes) + 1)
+        if size < len(data) <= max_bytes:   # the file grows while it is read
+            data += fh.read(max_bytes + 1 - len(data))
+        return data
+
+    data = _read_regular(path, label, error, what, read)
     if len(data) > max_bytes:
         raise _too_large(label, len(data), max_bytes, what, error, grew=True)
     if max_lines is not None and data.count(b"\n") > max_lines:
@@ -132,16 +126,23 @@ def read_head(path: str | os.PathLike, label: str, error: type[Exception], *, ma
     Devices, named pipes, sockets and folders are refused as by :func:`read_limited`.
     """
     refuse_irregular(path, label, error, what)
+    return _read_regular(path, label, error, what, lambda fh, size: fh.read(max_bytes))
+
+
+def _read_regular(path, label: str, error: type[Exception], what: str, read) -> bytes:
+    """``read(fh, size)`` of a file opened without waiting (a pipe never blocks the open) and
+    checked again to be a regular file once open (``size`` its size then); a read error is
+    one line naming ``label``."""
     try:
         fd = os.open(path, os.O_RDONLY | getattr(os, "O_NONBLOCK", 0))
     except OSError as exc:
         raise error(f"{label}: cannot read ({exc.strerror or exc})") from None
     with os.fdopen(fd, "rb") as fh:
         current = os.fstat(fd)
-        if not stat.S_ISREG(current.st_mode):
+        if not stat.S_ISREG(current.st_mode):   # replaced between the two looks
             raise _irregular(label, current.st_mode, what, error)
         try:
-            return fh.read(max_bytes)
+            return read(fh, current.st_size)
         except OSError as exc:
             raise error(f"{label}: cannot read ({exc.strerror or exc})") from None
 

@@ -565,23 +565,34 @@ def _with_coupler_slack(model: Model, pre_step):
     floats, ints = pack_slack_constants(arms, ltg, cp.longitudinal_stiffness, cp.longitudinal_damping,
                                         cp.slack_mm * 1e-3, model.inputs.step, n_t)
     model.slack_record = np.zeros((n_t, len(arms)))
-    record, obj, sd = model.slack_record, model.slack_object, mbs.systemData
+    record, obj = model.slack_record, model.slack_object
     force = np.zeros(6 * train.cars)
     clock = np.zeros(2)
     set_parameter = mbs.SetObjectParameter
+    state = pre_step.state
 
-    def slack_pre_step(mbs_, t):
-        pre_step(mbs_, t)
+    def slack(t):
+        slack_step(state[0], state[1], state[2], t, clock, floats, ints, force, record)
+        set_parameter(obj, "forceVector", force)
+
+    return _followed_by(model, pre_step, slack)
+
+
+def _followed_by(model: Model, first, then):
+    """The pre-step ``first`` followed by ``then(t)`` (one more compiled step and its force vector,
+    from the state ``first`` read); an exception of ``then`` is kept for :func:`solve` as the
+    tyres' is."""
+    def pre_step(mbs_, t):
+        first(mbs_, t)
         try:
-            slack_step(sd.GetODE2Coordinates(), sd.GetODE2Coordinates_t(), sd.GetODE2Coordinates_tt(), t, clock,
-                       floats, ints, force, record)
-            set_parameter(obj, "forceVector", force)
-        except BaseException as exc:   # as in the tyres' pre-step
+            then(t)
+        except BaseException as exc:   # Exudyn turns it into its own error: kept for solve() to re-raise
             model.pre_step_error = what_was_raised(exc)
             raise
         return True
 
-    return slack_pre_step
+    pre_step.state = first.state
+    return pre_step
 
 
 def what_was_raised(exc: BaseException) -> BaseException:
@@ -605,32 +616,17 @@ def _with_frame_loads(model: Model, tyre_pre_step):
     table, step, obj = model.frame_table, model.inputs.step, model.frame_object
     set_parameter = model.mbs.SetObjectParameter
     if model.connector_constants is None:
-        def pre_step(mbs_, t):
-            tyre_pre_step(mbs_, t)
-            try:
-                set_parameter(obj, "forceVector", grid_row(table, t, step))
-            except BaseException as exc:   # as in the tyres' pre-step
-                model.pre_step_error = what_was_raised(exc)
-                raise
-            return True
-
-        return pre_step
+        return _followed_by(model, tyre_pre_step,
+                            lambda t: set_parameter(obj, "forceVector", grid_row(table, t, step)))
     floats, ints = model.connector_constants
     rotation = model.connector_rotation
     loads = np.ascontiguousarray(table)
     force = np.zeros(loads.shape[1])
     clock = np.zeros(2)
-
     state = tyre_pre_step.state   # the state the tyres' step read
 
-    def turned_pre_step(mbs_, t):
-        tyre_pre_step(mbs_, t)
-        try:
-            connector_step(state[0], state[1], state[2], t, clock, floats, ints, loads, rotation, force)
-            set_parameter(obj, "forceVector", force)
-        except BaseException as exc:   # as in the tyres' pre-step
-            model.pre_step_error = what_was_raised(exc)
-            raise
-        return True
+    def turned(t):
+        connector_step(state[0], state[1], state[2], t, clock, floats, ints, loads, rotation, force)
+        set_parameter(obj, "forceVector", force)
 
-    return turned_pre_step
+    return _followed_by(model, tyre_pre_step, turned)

@@ -58,6 +58,7 @@ import numpy as np
 from monorail_exu.config.vehicle import Vehicle
 from monorail_exu.model.jit import njit
 from monorail_exu.model.layout import BOGIES, SIDES, air_spring_points, bogie_cogs, carbody_cog, traction_link_points
+from monorail_exu.model.step_kernel import predicted_state
 
 
 @dataclass(frozen=True)
@@ -280,15 +281,7 @@ def connector_step(q_all, qd_all, qdd_all, t, clock, fc, ic, loads, rotation, fo
     """
     n_b, n_c, n_t = ic[0], ic[1], ic[2]
     nq = 6 * (1 + n_b)
-    t_n = clock[0] if t > clock[0] else clock[1]
-    clock[0], clock[1] = t, t_n
-    h = t - t_n
-    q = np.empty(nq)
-    qd = np.empty(nq)
-    for j in range(nq):
-        g = ic[3 + j]
-        q[j] = q_all[g] + h * qd_all[g] + 0.5 * h * h * qdd_all[g]
-        qd[j] = qd_all[g] + h * qdd_all[g]
+    q, qd = predicted_state(q_all, qd_all, qdd_all, t, clock, ic, 3, nq)
     x = t / fc[0]
     i = int(np.rint(x))
     if abs(x - i) < 1e-6:

@@ -24,6 +24,7 @@ from __future__ import annotations
 import numpy as np
 
 from monorail_exu.model.jit import njit
+from monorail_exu.model.step_kernel import predicted_state
 
 
 def pack_slack_constants(arms: list[tuple[np.ndarray, np.ndarray]], ltg, stiffness: float, damping: float,
@@ -70,15 +71,7 @@ def slack_step(q_all, qd_all, qdd_all, t, clock, fc, ic, force, record):
     """
     n_c, n_t = ic[0], ic[1]
     nq = 6 * (n_c + 1)
-    t_n = clock[0] if t > clock[0] else clock[1]
-    clock[0], clock[1] = t, t_n
-    h = t - t_n
-    q = np.empty(nq)
-    qd = np.empty(nq)
-    for j in range(nq):
-        g = ic[2 + j]
-        q[j] = q_all[g] + h * qd_all[g] + 0.5 * h * h * qdd_all[g]
-        qd[j] = qd_all[g] + h * qdd_all[g]
+    q, qd = predicted_state(q_all, qd_all, qdd_all, t, clock, ic, 2, nq)
     k, c, half = fc[0], fc[1], fc[2]
     for j in range(nq):
         force[j] = 0.0

@@ -326,6 +326,25 @@ def _fiala(fc, ic, f_n, tan_a, kappa, f_s, f_x):
 
 
 @njit(cache=True)
+def predicted_state(q_all, qd_all, qdd_all, t, clock, ic, first, nq):
+    """The Taylor predictor of a step's end state that every compiled pre-step uses: the
+    coordinates ``ic[first:first + nq]`` of the system's q, q', q'' at the step's start carried
+    to its end ``t`` (q + h q' + h^2/2 q'', q' + h q''), with ``clock`` (time of the last call,
+    time of the state then) updated as :func:`tyre_step` does (a retried, smaller step comes
+    with t not beyond the last call's). Returns (q, q')."""
+    t_n = clock[0] if t > clock[0] else clock[1]
+    clock[0], clock[1] = t, t_n
+    h = t - t_n
+    q = np.empty(nq)
+    qd = np.empty(nq)
+    for j in range(nq):
+        g = ic[first + j]
+        q[j] = q_all[g] + h * qd_all[g] + 0.5 * h * h * qdd_all[g]
+        qd[j] = qd_all[g] + h * qdd_all[g]
+    return q, qd
+
+
+@njit(cache=True)
 def _fill_skipped_rows(record, last, i, n):
     """Rows of the grid between the last call's row ``last`` and this call's ``i`` that no call
     wrote, linearly interpolated between the two.
