@@ -158,11 +158,11 @@ def _diagnose(measurement, baseline, effects, confirm: bool, dataset, stages) ->
     t_start = time.perf_counter()
     timing: dict = {}
     with stages.stage("baseline"):
-        s = _setup(measurement, baseline)
+        s = prepare(measurement, baseline)
     timing["setup"] = time.perf_counter() - t_start
     with stages.stage("gap"):
         t0 = time.perf_counter()
-        nuisance, exclusions, detection, scale_extra, models, peaks = _locate(s)
+        nuisance, exclusions, detection, scale_extra, models, peaks = locate(s)
         timing["locate"] = time.perf_counter() - t0
         t0 = time.perf_counter()
         character, tracks = _characterise(s, models, peaks, timing)
@@ -199,8 +199,9 @@ def _diagnose(measurement, baseline, effects, confirm: bool, dataset, stages) ->
     return diagnosis
 
 
-def _setup(measurement, baseline) -> _Setup:
-    """The data set read and checked, its baseline, channels, records and model bank."""
+def prepare(measurement, baseline) -> _Setup:
+    """The data set read and checked, its baseline, channels, records and model bank: the first
+    step of :func:`diagnose`, shared with the fleet monitor (:mod:`monorail_exu.monitoring.estimate`)."""
     if not isinstance(measurement, Measurement):
         measurement = read_measurement(measurement)
     case = baseline_case(measurement, baseline)
@@ -219,9 +220,9 @@ def _setup(measurement, baseline) -> _Setup:
                   baseline_circumference(bank, runs[0].speed_kmh), bands)
 
 
-def _locate(s: _Setup):
+def locate(s: _Setup):
     """Nuisances, gap map and peaks (twice: the peaks are left out of the scale fit), and
-    a transient searched in time.
+    a transient searched in time: the second step of :func:`diagnose` on :func:`prepare`'s result.
 
     Returns
     -------

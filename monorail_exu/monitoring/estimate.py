@@ -64,17 +64,14 @@ def estimate_runouts(measurement: Measurement, orders=ORDERS, baseline=None) -> 
         What the diagnosis refuses (too short for the Welch estimate, speeds outside the
         vehicle's range, no usable channel).
     """
-    import importlib
-
+    from monorail_exu.diagnosis.diagnose import locate, prepare
     from monorail_exu.diagnosis.effects.fitting import Context
     from monorail_exu.diagnosis.effects.wheel import fit_wheel_order
 
-    # the diagnosis's own steps (its module: the package exports the function of that name)
-    steps = importlib.import_module("monorail_exu.diagnosis.diagnose")
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
-        s = steps._setup(measurement, baseline)
-    nuisance, exclusions, _detection, scale_extra, _models, _peaks = steps._locate(s)
+        s = prepare(measurement, baseline)
+    nuisance, exclusions, _detection, scale_extra, _models, _peaks = locate(s)
     records = s.fit_records
     ctx = Context(s.bank, records, s.holdout_records, s.runs, nuisance, exclusions, None, s.circumference,
                   scale_extra=scale_extra)
