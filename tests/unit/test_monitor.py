@@ -158,3 +158,26 @@ def test_histories_are_in_time_order_whatever_the_paths_and_say_why_a_number_is_
     assert front["history"][-1]["eccentricity_mm"] is None and "too short" in front["history"][-1]["note"]
     assert rear["history"][2]["orders_mm"] is None and "rear bogie" in rear["history"][2]["note"]
     assert front["trend_mm_per_30d"] > 0 and front["state"] == "watch"
+
+
+def test_a_car_s_trend_plot_has_its_points_trend_thresholds_and_labelled_axes():
+    """The trend plot of ``plots/<train>_car<k>.png``, drawn from monitor.json's entries: the
+    measured points and the trend line of each bogie, the two thresholds, axes with units."""
+    from monorail_exu.monitoring.plots import plot_car
+    from tests.figures import assert_axes_labelled
+
+    def entry(bogie, values, trend, level, state):
+        days = ("2027-03-01T08:00:00+08:00", "2027-03-15T08:00:00+08:00", "2027-03-29T08:00:00+08:00")
+        return {"bogie": bogie, "state": state, "trend_mm_per_30d": trend, "level_mm": level,
+                "history": [{"recorded_at": d, "eccentricity_mm": v} for d, v in zip(days, values)]}
+
+    wheels = [entry("front", [0.3, 0.6, 0.9], 0.64, 0.9, "watch"), entry("rear", [0.1, None, 0.1], 0.0, 0.1, "ok")]
+    fig = plot_car(wheels, {"watch_mm": 0.85, "alarm_mm": 1.17}, "T01, car 1")
+    assert_axes_labelled(fig)
+    ax = fig.get_axes()[0]
+    labels = [line.get_label() for line in ax.lines]
+    assert "front bogie (watch)" in labels and "rear bogie (ok)" in labels
+    assert "watch 0.85 mm" in labels and "alarm 1.17 mm" in labels
+    front = next(line for line in ax.lines if line.get_label() == "front bogie (watch)")
+    assert list(front.get_ydata()) == [0.3, 0.6, 0.9]
+    assert sum(1 for line in ax.lines if line.get_linestyle() == "-") == 2   # one trend line per bogie
