@@ -142,9 +142,13 @@ class GuidewaySection(Strict):
                         section=self.to_section(), damping_ratio=self.damping_ratio,
                         modes_up_to_hz=self.modes_up_to_hz, piers=piers, joints=joints)
 
-    def lowest_frequency_hz(self) -> float:
-        """The lowest natural frequency of any beam of the chain, Hz."""
-        return self.to_guideway().lowest_frequency_hz()
+    def lowest_frequency_hz(self, vertical_only: bool = False) -> float:
+        """The lowest natural frequency of any beam of the chain, Hz; ``vertical_only``: its first
+        vertical bending mode."""
+        from monorail_exu.guideway.beam import VERTICAL
+
+        guideway = self.to_guideway()
+        return guideway.lowest_frequency_hz((VERTICAL,)) if vertical_only else guideway.lowest_frequency_hz()
 
 
 def guideway_problems(guideway: GuidewaySection, vehicle, where: str = "track.guideway") -> list[str]:

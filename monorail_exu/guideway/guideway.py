@@ -10,7 +10,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from monorail_exu.guideway.beam import BeamGroup, Piers
+from monorail_exu.guideway.beam import LATERAL, TORSION, VERTICAL, BeamGroup, Piers
 from monorail_exu.guideway.joints import joint_features
 from monorail_exu.guideway.modes import GroupModes, group_modes, lowest_frequency_hz
 from monorail_exu.guideway.section import Section
@@ -82,9 +82,10 @@ class Guideway:
         repeat = np.lcm(m, size) // size
         return list(dict.fromkeys(self.group(g) for g in range(repeat)))
 
-    def lowest_frequency_hz(self) -> float:
-        """The lowest natural frequency of any beam of the chain, Hz."""
-        return min(_lowest(group) for group in self.distinct_groups())
+    def lowest_frequency_hz(self, families: tuple = (VERTICAL, LATERAL, TORSION)) -> float:
+        """The lowest natural frequency of any beam of the chain among ``families`` (default all;
+        ``(VERTICAL,)``: the first vertical bending mode), Hz."""
+        return min(_lowest(group, tuple(families)) for group in self.distinct_groups())
 
     def joint_features(self, radius: float):
         """x -> (z, slope) of the joints under a tyre of ``radius`` (m), or None without joints."""
@@ -106,5 +107,5 @@ def _modes(group: BeamGroup, max_frequency_hz: float) -> GroupModes:
 
 
 @functools.lru_cache(maxsize=64)
-def _lowest(group: BeamGroup) -> float:
-    return lowest_frequency_hz(group)
+def _lowest(group: BeamGroup, families: tuple) -> float:
+    return lowest_frequency_hz(group, families)

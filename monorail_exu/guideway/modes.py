@@ -164,15 +164,16 @@ def group_modes(group: BeamGroup, max_frequency_hz: float, method: str | None = 
     return build(group, max_frequency_hz, per_span)
 
 
-def lowest_frequency_hz(group: BeamGroup) -> float:
-    """The group's lowest natural frequency, Hz (of any family)."""
+def lowest_frequency_hz(group: BeamGroup, families: tuple = (VERTICAL, LATERAL, TORSION)) -> float:
+    """The group's lowest natural frequency among ``families`` (default: of any family), Hz."""
     if group.closed_form:
         span = group.spans_m[0]
-        return float(min(bending_frequency_hz(1, span, *group.family_constants(VERTICAL)),
-                         bending_frequency_hz(1, span, *group.family_constants(LATERAL)),
-                         torsion_frequency_hz(1, span, *group.family_constants(TORSION))))
+        first = {VERTICAL: lambda: bending_frequency_hz(1, span, *group.family_constants(VERTICAL)),
+                 LATERAL: lambda: bending_frequency_hz(1, span, *group.family_constants(LATERAL)),
+                 TORSION: lambda: torsion_frequency_hz(1, span, *group.family_constants(TORSION))}
+        return float(min(first[f]() for f in families))
     lowest = np.inf
-    for family in (VERTICAL, LATERAL, TORSION):
+    for family in families:
         model = FamilyModel(group, family, per_span=16)
         eigenvalue = linalg.eigh(model.K, model.M, eigvals_only=True, subset_by_index=(0, 0))[0]
         lowest = min(lowest, np.sqrt(max(eigenvalue, 0.0)) / (2 * np.pi))

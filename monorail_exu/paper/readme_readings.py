@@ -180,9 +180,8 @@ def _guideway_text(rep: Reproduction) -> list[str]:
         return []
     from monorail_exu.config.guideway import GuidewaySection
     from monorail_exu.paper.readings import GUIDEWAY_22M
-    from monorail_exu.studies.guideway_figure import first_vertical_frequency_hz
 
-    f1 = first_vertical_frequency_hz(GuidewaySection(**GUIDEWAY_22M))
+    f1 = GuidewaySection(**GUIDEWAY_22M).lowest_frequency_hz(vertical_only=True)
     band = ", ".join(f"{f:.2f}" for f in rep.facts["oor_frequency_hz"].values())
     verdicts = rep.facts.get("variant_verdicts", {})
     base = {(r["conclusion"], r["reading"]): r["verdict"] for r in rep.tables["conclusions"]}

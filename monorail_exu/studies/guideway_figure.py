@@ -73,15 +73,6 @@ class Beam:
     rolling_circumference_m: float | None = None
 
 
-def first_vertical_frequency_hz(guideway) -> float:
-    """The lowest vertical bending frequency of a case's ``track.guideway``, Hz (over its beams)."""
-    from monorail_exu.guideway.beam import VERTICAL
-
-    model = guideway.to_guideway()
-    return float(min(np.min(m.frequency_hz[m.family == VERTICAL])
-                     for m in (model.group_modes(g) for g in range(len(model.distinct_groups())))))
-
-
 def beams_of(study, rows: Sequence[dict] = ()) -> dict[str, Beam]:
     """Every variant's :class:`Beam`, by label (its rolling circumference from its ``rows``)."""
     out = {}
@@ -93,7 +84,7 @@ def beams_of(study, rows: Sequence[dict] = ()) -> dict[str, Beam]:
         if g is None:
             out[label] = Beam(label, None, None, spacing, c)
         else:
-            out[label] = Beam(label, max(g.span_list), first_vertical_frequency_hz(g), spacing, c)
+            out[label] = Beam(label, max(g.span_list), g.lowest_frequency_hz(vertical_only=True), spacing, c)
     return out
 
 
