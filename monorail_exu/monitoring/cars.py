@@ -9,25 +9,19 @@ gives one). A data set without prefixes is the manifest's ``car``.
 """
 from __future__ import annotations
 
-import re
 from dataclasses import replace
 
 from monorail_exu.errors import MeasurementError
 from monorail_exu.files.measurement import Measurement
+from monorail_exu.files.measurement_format import car_channel
 from monorail_exu.response import Response
-
-_PREFIX = re.compile(r"^car(\d+)_(.+)$")
 
 
 def car_numbers(measurement: Measurement) -> list[int]:
-    """The cars whose channels carry a ``car<k>_`` prefix in any run, sorted."""
-    cars = set()
-    for run in measurement.runs:
-        for name in run.channels:
-            m = _PREFIX.match(name)
-            if m:
-                cars.add(int(m.group(1)))
-    return sorted(cars)
+    """The cars whose channels carry a ``car<k>_`` prefix in any run, sorted
+    (:func:`~monorail_exu.files.measurement_format.car_channel`)."""
+    return sorted({parsed[0] for run in measurement.runs for parsed in map(car_channel, run.channels)
+                   if parsed is not None and parsed[0] is not None})
 
 
 def split_cars(measurement: Measurement, car: int | None = None) -> list[tuple[int, Measurement]]:
@@ -55,8 +49,8 @@ def split_cars(measurement: Measurement, car: int | None = None) -> list[tuple[i
     for k in cars:
         runs = []
         for run in measurement.runs:
-            channels = {m.group(2): x for name, x in run.channels.items() if (m := _PREFIX.match(name))
-                        and int(m.group(1)) == k}
+            channels = {parsed[1]: x for name, x in run.channels.items()
+                        if (parsed := car_channel(name)) is not None and parsed[0] == k}
             runs.append(Response(run.time, channels, run.speed_kmh, source=run.source, name=run.name,
                                  metadata=dict(run.metadata), speed_samples_kmh=run.speed_samples_kmh))
         vehicle = measurement.vehicle
